@@ -1,0 +1,90 @@
+"""Environment configuration: every constant of the game (SPEC §1), with the spec's defaults.
+
+The Rust orchestrator validates the TOML file (unknown keys, ranges, file and line) and passes
+the `[env]` table here as a dict; `EnvConfig.from_dict` is strict as well, so Python callers get
+the same errors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+PATTERNS = ("line", "sine", "circle", "arc", "oval", "random_waypoint", "random_action", "trajectory")
+TRAIN_PATTERNS = ("line", "sine", "circle")
+TEST_PATTERNS = ("arc", "oval", "random_waypoint", "random_action")
+
+
+@dataclasses.dataclass(frozen=True)
+class EnvConfig:
+    # timing
+    control_dt: float = 0.05          # s per control step
+    substeps: int = 10                # physics steps per control step (timestep 0.005 s)
+    max_steps: int = 300              # episode limit
+    # robot
+    robot_speed: float = 0.15         # m/s, end-effector translation limit
+    robot_yaw_rate: float = 0.75      # rad/s
+    robot_area_low: tuple[float, float, float] = (0.20, -0.50, 0.055)
+    robot_area_high: tuple[float, float, float] = (0.60, 0.50, 0.30)
+    home_tcp: tuple[float, float, float] = (0.40, 0.0, 0.25)
+    ik_iterations: int = 4
+    ik_damping: float = 0.02
+    cmd_leash: float = 0.02           # m: commanded pose kept this close to the real TCP
+    # mover
+    mover_area_low: tuple[float, float] = (0.25, -0.45)
+    mover_area_high: tuple[float, float] = (0.55, 0.45)
+    mover_yaw_rate: float = 0.75      # rad/s at speed ratio 1
+    speed_ratio_low: float = 0.0      # speed ratio sampled uniformly in (low, high]
+    speed_ratio_high: float = 0.5
+    test_rotation: bool = False       # Gaussian delta-yaw per step (test) instead of constant (train)
+    # rewards (SPEC §1)
+    reward: str = "ogar"              # "ogar" or "vanilla" for the robot
+    mover_reward: str = "grasparl"    # "grasparl" (r2 = -P_dis + P_close) or "zero_sum" (r2 = -r1)
+    r_success: float = 10.0
+    p_out: float = -0.1
+    w_dis: float = 1.0
+    r_box: float = 0.1
+    p_coll: float = -0.1
+    collision_check: bool = True
+    p_time: float = -0.005
+    d_safe: float = 0.2
+    lift_height: float = 0.05         # m above the object's initial height counts as success
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any] | None) -> "EnvConfig":
+        d = dict(d or {})
+        fields = {f.name: f for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - set(fields))
+        if unknown:
+            raise ValueError(f"unknown env config key(s): {', '.join(unknown)}")
+        for k, v in d.items():
+            if isinstance(fields[k].default, tuple):
+                d[k] = tuple(float(x) for x in v)
+        cfg = cls(**d)
+        cfg.validate()
+        return cfg
+
+    def validate(self) -> None:
+        if self.reward not in ("ogar", "vanilla"):
+            raise ValueError(f"env.reward must be 'ogar' or 'vanilla', got {self.reward!r}")
+        if self.mover_reward not in ("grasparl", "zero_sum"):
+            raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
+        if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:
+            raise ValueError("env.speed_ratio_low/high must satisfy 0 <= low < high <= 1")
+        if self.substeps < 1 or self.max_steps < 1 or self.control_dt <= 0:
+            raise ValueError("env.substeps, env.max_steps and env.control_dt must be positive")
+        for lo, hi, name in ((self.robot_area_low, self.robot_area_high, "robot_area"),
+                             (self.mover_area_low, self.mover_area_high, "mover_area")):
+            if any(a >= b for a, b in zip(lo, hi)):
+                raise ValueError(f"env.{name}_low must be below env.{name}_high")
+
+    @property
+    def physics_dt(self) -> float:
+        return self.control_dt / self.substeps
+
+
+def speed_interval(k: int) -> tuple[float, float]:
+    """The k-th of the ten speed-ratio intervals (0, 0.1], (0.1, 0.2] … (0.9, 1.0] (k = 1..10)."""
+    if not 1 <= k <= 10:
+        raise ValueError(f"speed interval must be 1..10, got {k}")
+    return (k - 1) / 10.0, k / 10.0

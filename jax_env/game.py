@@ -1,0 +1,270 @@
+"""The move-and-grasp game (SPEC §1): actions, inverse kinematics, observations, rewards,
+termination and episode reset. One place for every physics backend.
+
+All functions here act on one environment and are vmapped by `env.Env`. Physics enters only
+through `qpos`, `qvel` and the robot-object contact flags, which every backend provides.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+from flax import struct
+
+from . import movers
+from .config import EnvConfig
+from .scene import Chain, Layout, PLATE_BASE, quat_to_mat, rot_z
+
+OBS_ROBOT = 37   # tcp pos (3) + rot6d (6) + 9 keypoints in the TCP frame (27) + jaw opening (1)
+OBS_MOVER = 40   # tcp pose in the plate frame (9) + 9 keypoints in the plate frame (27) + plate pose (4)
+R_DOWN = np.diag([1.0, -1.0, -1.0])  # tool pointing down, yaw 0
+CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)] + [[0, 0, 0]], float)
+OPEN, CLOSED = 0.04, 0.0
+
+
+@struct.dataclass
+class Statics:
+    """Constant arrays the game needs (closed over by the jitted step)."""
+    half: jax.Array          # [K, 3] object OBB half extents
+    q_home: jax.Array        # [7]
+    chain: Any = struct.field(pytree_node=False)
+    layout: Any = struct.field(pytree_node=False)
+    cfg: Any = struct.field(pytree_node=False)
+
+
+@struct.dataclass
+class Cell:
+    """What an environment slot resets to: fixed object/pattern or random (-1), a speed interval."""
+    obj: jax.Array
+    pattern: jax.Array
+    ratio_lo: jax.Array
+    ratio_hi: jax.Array
+    traj: jax.Array          # index of the user trajectory for the `trajectory` pattern
+
+
+@struct.dataclass
+class Game:
+    """The per-environment game state (everything but the physics state)."""
+    qpos: jax.Array
+    qvel: jax.Array
+    contact_any: jax.Array   # [9] robot-object contact at any substep of the last control step
+    contact_last: jax.Array  # [9] ... at the last substep
+    obj_id: jax.Array
+    ratio: jax.Array         # this episode's speed ratio
+    t: jax.Array             # control steps taken in this episode
+    cmd_pos: jax.Array       # [3] commanded tool-centre-point position
+    cmd_yaw: jax.Array
+    q_ik: jax.Array          # [7] last IK solution (warm start, joint targets)
+    grip: jax.Array          # 1 open, 0 closed
+    obj_z0: jax.Array
+    mover: movers.MoverState
+    cell: Cell
+    key: jax.Array
+    obs_robot: jax.Array
+    obs_mover: jax.Array
+    reward_robot: jax.Array
+    reward_mover: jax.Array
+    terminated: jax.Array
+    truncated: jax.Array
+    success: jax.Array
+    fell: jax.Array
+    collided: jax.Array
+    in_box: jax.Array
+    d12: jax.Array
+
+    @property
+    def done(self) -> jax.Array:
+        return self.terminated | self.truncated
+
+
+# ----------------------------------------------------------------------------- kinematics
+def fk_jac(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
+    """TCP position, rotation and the 6x7 geometric Jacobian [linear; angular]."""
+    fixed = quat_to_mat(jnp.asarray(ch.quat))
+    R = jnp.eye(3)
+    p = jnp.zeros(3)
+    axes, origins = [], []
+    for k in range(8):
+        p = p + R @ ch.pos[k]
+        R = R @ fixed[k]
+        if k < 7:
+            axes.append(R[:, 2]); origins.append(p)
+            R = R @ rot_z(q[k])
+    tcp = p + R @ ch.tcp
+    z = jnp.stack(axes, 1)
+    o = jnp.stack(origins, 1)
+    jp = jnp.cross(z.T, (tcp[:, None] - o).T).T
+    return tcp, R, jnp.concatenate([jp, z], 0)
+
+
+def ik(st: Statics, q0: jax.Array, p_des: jax.Array, yaw_des: jax.Array) -> jax.Array:
+    """Damped least squares towards a top-down TCP pose, with a null-space pull to home."""
+    cfg, ch = st.cfg, st.chain
+    R_des = rot_z(yaw_des) @ R_DOWN
+    lam2 = cfg.ik_damping ** 2
+    margin = 0.02
+    q = q0
+    for _ in range(cfg.ik_iterations):
+        p, R, J = fk_jac(ch, q)
+        e_rot = 0.5 * (jnp.cross(R[:, 0], R_des[:, 0]) + jnp.cross(R[:, 1], R_des[:, 1])
+                       + jnp.cross(R[:, 2], R_des[:, 2]))
+        e = jnp.concatenate([p_des - p, e_rot])
+        JJt = J @ J.T + lam2 * jnp.eye(6)
+        J_pinv = J.T @ jnp.linalg.solve(JJt, jnp.eye(6))
+        null = jnp.eye(7) - J_pinv @ J
+        dq = J_pinv @ e + null @ (0.05 * (st.q_home - q))
+        q = jnp.clip(q + dq, ch.q_low + margin, ch.q_high - margin)
+    return q
+
+
+# ----------------------------------------------------------------------------- geometry
+def yaw_of(R: jax.Array) -> jax.Array:
+    return jnp.arctan2(R[1, 0], R[0, 0])
+
+
+def keypoints(pos: jax.Array, R: jax.Array, half: jax.Array) -> jax.Array:
+    """The 8 OBB corners and the centre, world frame [9, 3]."""
+    return pos + (jnp.asarray(CORNERS) * half) @ R.T
+
+
+def plate_pose(qpos: jax.Array, lay: Layout) -> tuple[jax.Array, jax.Array]:
+    q = qpos[lay.plate_q]
+    return q[:2] + jnp.asarray(PLATE_BASE), q[2]
+
+
+def _clip_norm(v: jax.Array, n: float | jax.Array) -> jax.Array:
+    return v * jnp.minimum(1.0, n / (jnp.linalg.norm(v) + 1e-12))
+
+
+# ----------------------------------------------------------------------------- actions
+def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tuple[Game, jax.Array]:
+    """Turns both agents' actions into actuator controls (and the new commanded pose).
+
+    Robot `[x, y, z, θ, g]` in [-1, 1]: a velocity command in the object's yaw frame, scaled to
+    0.15 m/s and 0.75 rad/s, integrated into a commanded TCP pose clipped to the robot area and
+    kept within `cmd_leash` of the real TCP; IK turns it into joint-position targets.
+    `g > 0` opens the gripper, otherwise it closes. Mover `[x, y, θ]` in [-1, 1]: the plate's
+    velocity over the episode's speed bound, clipped so the plate stays in the mover area.
+    """
+    cfg, lay = st.cfg, st.layout
+    dt = cfg.control_dt
+    a_robot = jnp.clip(jnp.nan_to_num(a_robot), -1.0, 1.0)
+    a_mover = jnp.clip(jnp.nan_to_num(a_mover), -1.0, 1.0)
+    R_obj = quat_to_mat(g.qpos[lay.obj_quat])
+    tcp, _, _ = fk_jac(st.chain, g.qpos[lay.arm_q])
+    d_obj = _clip_norm(a_robot[:3], 1.0) * cfg.robot_speed * dt
+    d_world = rot_z(yaw_of(R_obj)) @ d_obj
+    cmd = jnp.clip(g.cmd_pos + d_world, jnp.asarray(cfg.robot_area_low), jnp.asarray(cfg.robot_area_high))
+    cmd = tcp + _clip_norm(cmd - tcp, cfg.cmd_leash)
+    yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -2.6, 2.6)
+    q = ik(st, g.q_ik, cmd, yaw)
+    grip = (a_robot[4] > 0).astype(jnp.float32)
+    finger = jnp.where(grip > 0, OPEN, CLOSED)
+
+    xy, _ = plate_pose(g.qpos, lay)
+    v_max = g.ratio * cfg.robot_speed
+    v = _clip_norm(a_mover[:2], 1.0) * v_max
+    lo, hi = jnp.asarray(cfg.mover_area_low), jnp.asarray(cfg.mover_area_high)
+    v = (jnp.clip(xy + v * dt, lo, hi) - xy) / dt
+    w = a_mover[2] * g.ratio * cfg.mover_yaw_rate
+    ctrl = jnp.concatenate([q, jnp.array([finger, finger]), v, w[None]])
+    return g.replace(cmd_pos=cmd, cmd_yaw=yaw, q_ik=q, grip=grip), ctrl
+
+
+# ----------------------------------------------------------------------------- observations
+def observe(st: Statics, qpos: jax.Array, obj_id: jax.Array) -> tuple[jax.Array, jax.Array, dict]:
+    lay = st.layout
+    tcp, R_t, _ = fk_jac(st.chain, qpos[lay.arm_q])
+    opos = qpos[lay.obj_pos]
+    R_o = quat_to_mat(qpos[lay.obj_quat])
+    half = st.half[obj_id]
+    kp = keypoints(opos, R_o, half)
+    rot6 = lambda R: R[:, :2].T.reshape(-1)
+    obs_r = jnp.concatenate([tcp, rot6(R_t), ((kp - tcp) @ R_t).reshape(-1),
+                             jnp.sum(qpos[lay.finger_q])[None]])
+    xy, yaw = plate_pose(qpos, lay)
+    P = jnp.array([xy[0], xy[1], lay.plate_top])
+    R_p = rot_z(yaw)
+    obs_m = jnp.concatenate([(tcp - P) @ R_p, rot6(R_p.T @ R_t), ((kp - P) @ R_p).reshape(-1),
+                             jnp.array([xy[0], xy[1], jnp.cos(yaw), jnp.sin(yaw)])])
+    geo = dict(tcp=tcp, opos=opos, R_o=R_o, half=half, kp=kp)
+    return obs_r, obs_m, geo
+
+
+# ----------------------------------------------------------------------------- rewards
+def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, grip: jax.Array, c_any: jax.Array,
+            c_last: jax.Array, plate_top: float) -> dict:
+    """OGAR / vanilla robot reward, the mover's reward, and the termination events."""
+    tcp, opos = geo["tcp"], geo["opos"]
+    top = jnp.max(geo["kp"][:, 2])
+    d12 = jnp.sqrt((tcp[0] - opos[0]) ** 2 + (tcp[1] - opos[1]) ** 2 + (tcp[2] - top) ** 2)
+    in_box = jnp.all(jnp.abs((tcp - opos) @ geo["R_o"]) <= geo["half"])
+    pads = c_last[0] & c_last[1]
+    grasping = pads & (grip < 0.5)
+    success = grasping & (opos[2] - z0 >= cfg.lift_height)
+    fell = opos[2] < plate_top - 0.01
+    collided = jnp.any(c_any) & ~grasping
+    p_dis = -cfg.w_dis * d12
+    if cfg.reward == "ogar":
+        shaped = jnp.where(in_box, cfg.r_box, p_dis) + cfg.p_time
+        if cfg.collision_check:
+            shaped = shaped + jnp.where(collided, cfg.p_coll, 0.0)
+    else:
+        shaped = p_dis
+    r1 = jnp.where(success, cfg.r_success, jnp.where(fell, cfg.p_out, shaped))
+    if cfg.mover_reward == "grasparl":
+        r2 = -p_dis + jnp.where(d12 < cfg.d_safe, -cfg.d_safe, 0.0)
+    else:
+        r2 = -r1
+    return dict(r1=r1, r2=r2, success=success, fell=fell & ~success, collided=collided,
+                in_box=in_box, d12=d12)
+
+
+def advance(st: Statics, g: Game, qpos: jax.Array, qvel: jax.Array, c_any: jax.Array,
+            c_last: jax.Array) -> Game:
+    """After physics: observations, rewards, termination; t + 1."""
+    obs_r, obs_m, geo = observe(st, qpos, g.obj_id)
+    r = rewards(st.cfg, geo, g.obj_z0, g.grip, c_any, c_last, st.layout.plate_top)
+    t = g.t + 1
+    terminated = r["success"] | r["fell"]
+    return g.replace(
+        qpos=qpos, qvel=qvel, contact_any=c_any, contact_last=c_last, t=t,
+        obs_robot=obs_r, obs_mover=obs_m, reward_robot=r["r1"], reward_mover=r["r2"],
+        terminated=terminated, truncated=(t >= st.cfg.max_steps) & ~terminated,
+        success=r["success"], fell=r["fell"], collided=r["collided"], in_box=r["in_box"], d12=r["d12"])
+
+
+# ----------------------------------------------------------------------------- reset
+def reset(st: Statics, key: jax.Array, cell: Cell, n_objects: jax.Array,
+          allowed_patterns: jax.Array, traj: movers.Trajectories) -> Game:
+    """A new episode for one slot: object, speed ratio, pattern and its parameters, poses."""
+    cfg, lay = st.cfg, st.layout
+    key, k_obj, k_ratio, k_pat, k_mov, k_yaw = jax.random.split(key, 6)
+    obj = jnp.where(cell.obj >= 0, cell.obj, jax.random.randint(k_obj, (), 0, n_objects))
+    lo, hi = cell.ratio_lo, cell.ratio_hi
+    # uniform on (lo, hi]: 1 - U[0,1) lies in (0, 1]
+    ratio = lo + (hi - lo) * (1.0 - jax.random.uniform(k_ratio))
+    ratio = jnp.where(hi <= lo, hi, ratio)
+    pat = jnp.where(cell.pattern >= 0, cell.pattern,
+                    allowed_patterns[jax.random.randint(k_pat, (), 0, allowed_patterns.shape[0])])
+    mst, xy, yaw = movers.init(k_mov, pat, ratio, cfg, traj, cell.traj)
+    half = st.half[obj]
+    z0 = lay.plate_top + half[2]
+    oyaw = yaw + jax.random.uniform(k_yaw, (), minval=-jnp.pi, maxval=jnp.pi)
+    qpos = jnp.zeros(lay.nq)
+    qpos = qpos.at[lay.arm_q].set(st.q_home).at[lay.finger_q].set(OPEN)
+    qpos = qpos.at[lay.plate_q].set(jnp.array([xy[0] - PLATE_BASE[0], xy[1] - PLATE_BASE[1], yaw]))
+    qpos = qpos.at[lay.obj_pos].set(jnp.array([xy[0], xy[1], z0 + 0.0005]))
+    qpos = qpos.at[lay.obj_quat].set(jnp.array([jnp.cos(oyaw / 2), 0.0, 0.0, jnp.sin(oyaw / 2)]))
+    obs_r, obs_m, geo = observe(st, qpos, obj)
+    f = jnp.asarray(False)
+    z = jnp.asarray(0.0)
+    return Game(
+        qpos=qpos, qvel=jnp.zeros(lay.nv), contact_any=jnp.zeros(9, bool), contact_last=jnp.zeros(9, bool),
+        obj_id=obj, ratio=ratio, t=jnp.asarray(0, jnp.int32), cmd_pos=geo["tcp"], cmd_yaw=jnp.asarray(0.0),
+        q_ik=st.q_home, grip=jnp.asarray(1.0), obj_z0=z0, mover=mst, cell=cell, key=key,
+        obs_robot=obs_r, obs_mover=obs_m, reward_robot=z, reward_mover=z, terminated=f, truncated=f,
+        success=f, fell=f, collided=f, in_box=f, d12=z)

@@ -1,0 +1,70 @@
+"""A scripted oracle grasp from ground truth: the check that the physics allows the task.
+
+Approach above the object's predefined grasp (objects.py) aligned in yaw, descend, close, lift,
+leading the plate's motion by its measured velocity. It acts through the same action interface
+and velocity limits as the learned robot, so its success proves the task is feasible for them.
+"""
+
+from __future__ import annotations
+
+import jax
+import jax.numpy as jnp
+from flax import struct
+
+from . import game
+from .scene import quat_to_mat, rot_z
+
+APPROACH_HEIGHT = 0.08
+LIFT = 0.12
+CLOSE_STEPS = 8
+
+
+@struct.dataclass
+class OracleState:
+    phase: jax.Array   # 0 above, 1 descend, 2 close, 3 lift
+    timer: jax.Array
+
+    @staticmethod
+    def init(batch: int) -> "OracleState":
+        return OracleState(phase=jnp.zeros(batch, jnp.int32), timer=jnp.zeros(batch, jnp.int32))
+
+
+def _wrap(a):
+    return jnp.mod(a + jnp.pi, 2 * jnp.pi) - jnp.pi
+
+
+def act_one(st: game.Statics, grasp_pos: jax.Array, grasp_yaw: jax.Array, g: game.Game,
+            o: OracleState) -> tuple[OracleState, jax.Array]:
+    cfg, lay = st.cfg, st.layout
+    dt = cfg.control_dt
+    o = jax.tree.map(lambda x: jnp.where(g.t == 0, jnp.zeros_like(x), x), o)  # new episode
+    R_o = quat_to_mat(g.qpos[lay.obj_quat])
+    yaw_o = game.yaw_of(R_o)
+    gp = g.qpos[lay.obj_pos] + R_o @ grasp_pos[g.obj_id]
+    lead = jnp.concatenate([g.qvel[lay.plate_v][:2] * 2 * dt, jnp.zeros(1)])
+    yaw_t = yaw_o + grasp_yaw[g.obj_id]
+    yaw_t = g.cmd_yaw + _wrap(2 * (yaw_t - g.cmd_yaw)) / 2  # the jaw is symmetric under +pi
+    tcp, _, _ = game.fk_jac(st.chain, g.qpos[lay.arm_q])
+    above = gp + jnp.array([0.0, 0.0, APPROACH_HEIGHT]) + lead
+    at = gp + lead
+    lifted = jnp.concatenate([at[:2], jnp.maximum(gp[2], g.obj_z0)[None] + LIFT])
+    target = jnp.select([o.phase == 0, o.phase == 3], [above, lifted], at)
+    lo = jnp.asarray(cfg.robot_area_low)
+    err = tcp - jnp.maximum(target, lo)
+    yaw_ok = jnp.abs(_wrap(yaw_t - g.cmd_yaw)) < 0.05
+    nxt = jnp.select(
+        [(o.phase == 0) & (jnp.linalg.norm(err[:2]) < 0.01) & (jnp.abs(err[2]) < 0.02) & yaw_ok,
+         (o.phase == 1) & (jnp.linalg.norm(err) < 0.006),
+         (o.phase == 2) & (o.timer >= CLOSE_STEPS)],
+        [1, 2, 3], o.phase)
+    timer = jnp.where(o.phase == 2, o.timer + 1, 0)
+    d = target - g.cmd_pos
+    a_xyz = rot_z(-yaw_o) @ (d / (cfg.robot_speed * dt))
+    a_xyz = a_xyz * jnp.minimum(1.0, 1.0 / (jnp.linalg.norm(a_xyz) + 1e-9))
+    a_yaw = jnp.clip((yaw_t - g.cmd_yaw) / (cfg.robot_yaw_rate * dt), -1.0, 1.0)
+    a_g = jnp.where(o.phase >= 2, -1.0, 1.0)
+    return OracleState(phase=nxt, timer=timer), jnp.concatenate([a_xyz, a_yaw[None], a_g[None]])
+
+
+def act(st: game.Statics, grasp_pos, grasp_yaw, gm: game.Game, o: OracleState):
+    return jax.vmap(lambda g, s: act_one(st, grasp_pos, grasp_yaw, g, s))(gm, o)
