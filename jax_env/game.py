@@ -100,6 +100,28 @@ def fk_jac(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
     return tcp, R, jnp.concatenate([jp, z], 0)
 
 
+def spd_solve(A: jax.Array, b: jax.Array) -> jax.Array:
+    """Solves A x = b for a small symmetric positive definite A by an unrolled Cholesky.
+
+    Elementwise code that XLA fuses: batched `jnp.linalg.solve` of 6x6 systems launches
+    cuSOLVER kernels per step and was the slowest part of the whole environment step on GPU.
+    """
+    n = A.shape[0]
+    L = [[None] * n for _ in range(n)]
+    for j in range(n):
+        d = A[j, j] - sum(L[j][k] * L[j][k] for k in range(j))
+        L[j][j] = jnp.sqrt(jnp.maximum(d, 1e-12))
+        for i in range(j + 1, n):
+            L[i][j] = (A[i, j] - sum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
+    y = []
+    for i in range(n):  # L y = b
+        y.append((b[i] - sum(L[i][k] * y[k] for k in range(i))) / L[i][i])
+    x = [None] * n
+    for i in reversed(range(n)):  # L^T x = y
+        x[i] = (y[i] - sum(L[k][i] * x[k] for k in range(i + 1, n))) / L[i][i]
+    return jnp.stack(x, 0)
+
+
 def ik(st: Statics, q0: jax.Array, p_des: jax.Array, yaw_des: jax.Array) -> jax.Array:
     """Damped least squares towards a top-down TCP pose, with a null-space pull to home."""
     cfg, ch = st.cfg, st.chain
@@ -112,10 +134,11 @@ def ik(st: Statics, q0: jax.Array, p_des: jax.Array, yaw_des: jax.Array) -> jax.
         e_rot = 0.5 * (jnp.cross(R[:, 0], R_des[:, 0]) + jnp.cross(R[:, 1], R_des[:, 1])
                        + jnp.cross(R[:, 2], R_des[:, 2]))
         e = jnp.concatenate([p_des - p, e_rot])
-        JJt = J @ J.T + lam2 * jnp.eye(6)
-        J_pinv = J.T @ jnp.linalg.solve(JJt, jnp.eye(6))
-        null = jnp.eye(7) - J_pinv @ J
-        dq = J_pinv @ e + null @ (0.05 * (st.q_home - q))
+        A = J @ J.T + lam2 * jnp.eye(6)
+        pull = 0.05 * (st.q_home - q)
+        # dq = J+ e + (I - J+ J) pull, with J+ = J^T A^-1: two right-hand sides of one 6x6 solve
+        y = spd_solve(A, jnp.stack([e, J @ pull], 1))
+        dq = J.T @ y[:, 0] + pull - J.T @ y[:, 1]
         q = jnp.clip(q + dq, ch.q_low + margin, ch.q_high - margin)
     return q
 

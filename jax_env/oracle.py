@@ -68,3 +68,36 @@ def act_one(st: game.Statics, grasp_pos: jax.Array, grasp_yaw: jax.Array, g: gam
 
 def act(st: game.Statics, grasp_pos, grasp_yaw, gm: game.Game, o: OracleState):
     return jax.vmap(lambda g, s: act_one(st, grasp_pos, grasp_yaw, g, s))(gm, o)
+
+
+def run_episodes(env, key: jax.Array, cells: game.Cell) -> dict[str, "np.ndarray"]:
+    """One oracle episode per slot of `cells`; returns per-slot success, length and fall-off.
+
+    Each slot's first episode is recorded; slots that finish early keep stepping (auto-reset)
+    until every slot has finished once, at most `max_steps` control steps.
+    """
+    import numpy as np
+
+    tabs = env.tables
+    gpos, gyaw = jnp.asarray(tabs.grasp_pos, jnp.float32), jnp.asarray(tabs.grasp_yaw, jnp.float32)
+    act_j = jax.jit(lambda gm, o: act(env.statics, gpos, gyaw, gm, o))
+    s = env.reset(key, cells=cells)
+    batch = cells.obj.shape[0]
+    o = OracleState.init(batch)
+    finished = np.zeros(batch, bool)
+    success = np.zeros(batch, bool)
+    fell = np.zeros(batch, bool)
+    length = np.zeros(batch, np.int32)
+    for _ in range(env.cfg.max_steps):
+        o, a = act_j(s.game, o)
+        s = env.step(s, a)
+        done = np.asarray(s.game.terminated | s.game.truncated)
+        new = done & ~finished
+        success[new] = np.asarray(s.game.success)[new]
+        fell[new] = np.asarray(s.game.fell)[new]
+        length[new] = np.asarray(s.final_t)[new]
+        finished |= done
+        if finished.all():
+            break
+    length[~finished] = env.cfg.max_steps
+    return {"success": success, "length": length, "fell": fell, "obj": np.asarray(cells.obj)}

@@ -140,10 +140,11 @@
     <!-- Each finger: position servo; closing on an object squeezes it with up to 70 N. -->
     <general class="panda" name="finger_left" joint="finger_left" gainprm="1500" biasprm="0 -1500 -60" forcerange="-70 70" ctrlrange="0 0.04"/>
     <general class="panda" name="finger_right" joint="finger_right" gainprm="1500" biasprm="0 -1500 -60" forcerange="-70 70" ctrlrange="0 0.04"/>
-    <!-- The mover's stage: velocity servos. -->
-    <velocity name="plate_vx" joint="plate_x" kv="40" ctrlrange="-0.2 0.2"/>
-    <velocity name="plate_vy" joint="plate_y" kv="40" ctrlrange="-0.2 0.2"/>
-    <velocity name="plate_wz" joint="plate_yaw" kv="0.8" ctrlrange="-1.5 1.5"/>
+    <!-- The mover's stage: stiff velocity servos (time constant ~3 ms), so that pushing the object
+         does not drag the plate: the mover, not the robot, decides where the plate goes. -->
+    <velocity name="plate_vx" joint="plate_x" kv="600" ctrlrange="-0.2 0.2"/>
+    <velocity name="plate_vy" joint="plate_y" kv="600" ctrlrange="-0.2 0.2"/>
+    <velocity name="plate_wz" joint="plate_yaw" kv="12" ctrlrange="-1.5 1.5"/>
   </actuator>
 
   <sensor>

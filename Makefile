@@ -1,0 +1,52 @@
+# Quick start:  make demo   |   make test
+# Both create .venv if missing, install the pinned Python packages, build the Rust extension
+# (maturin, abi3) into it and run.
+
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.deps-stamp
+export PYO3_PYTHON := $(abspath $(PY))
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.PHONY: demo test ext cargo-test pytest lint bench-env figures wheel clean
+
+$(PY):
+	python3 -m venv $(VENV)
+
+$(STAMP): requirements.txt | $(PY)
+	$(PY) -m pip install -q -r requirements.txt
+	touch $(STAMP)
+
+# Build the pyo3 extension into jax_env/ and install `grasparl` into the venv (pip runs
+# maturin; editable, so the tests and the command always run this source tree).
+ext: $(STAMP)
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
+
+demo: ext
+	$(VENV)/bin/grasparl demo
+
+test: ext cargo-test pytest
+
+cargo-test: $(STAMP)
+	LD_LIBRARY_PATH=$$($(PY) -c 'import sysconfig; print(sysconfig.get_config_var("LIBDIR"))') \
+	  cargo test --workspace --quiet
+
+pytest: ext
+	$(PY) -m pytest -q tests
+
+lint: $(STAMP)
+	cargo clippy --workspace --all-targets -- -D warnings
+
+bench-env: ext
+	$(VENV)/bin/grasparl bench env --batch 16,64,256 --backend native --reference
+	$(VENV)/bin/grasparl bench env --batch 16,64 --backend mjx --steps 20
+
+figures: ext
+	$(VENV)/bin/grasparl figure patterns --out docs/patterns.png
+
+# An abi3 wheel (Python >= 3.11) for machines without a Rust toolchain, e.g. the GPU host.
+wheel: $(STAMP)
+	$(VENV)/bin/maturin build --release --out wheels
+
+clean:
+	rm -rf $(VENV) target wheels

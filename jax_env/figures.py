@@ -1,0 +1,75 @@
+"""Figures of the environment for the docs (matplotlib, headless)."""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import tempfile
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from . import movers
+from .config import EnvConfig, PATTERNS
+from .env import Env
+from .scene import Layout
+
+
+def pattern_tracks(env: Env, pattern: str, episodes: int, seed: int, ratio=(0.3, 0.5)) -> np.ndarray:
+    """Plate (x, y) over one full episode per slot, executed in the physics, robot idle."""
+    cells = env.cells(episodes, obj=-1, pattern=movers.PATTERN_ID[pattern], ratio=ratio)
+    s = env.reset(jax.random.key(seed), cells=cells)
+    idle = jnp.zeros((episodes, 5)).at[:, 4].set(1.0)  # hold still, gripper open
+    xy = [np.asarray(s.game.qpos[:, Layout.plate_q][:, :2])]
+    for _ in range(env.cfg.max_steps - 1):
+        s = env.step(s, idle)
+        xy.append(np.asarray(s.game.qpos[:, Layout.plate_q][:, :2]))
+    from .scene import PLATE_BASE
+    return np.stack(xy, 1) + PLATE_BASE
+
+
+EXAMPLE_TRAJECTORY = pathlib.Path(__file__).parent.parent / "configs" / "trajectories" / "figure_eight.csv"
+
+
+def patterns_figure(out: str | os.PathLike, episodes: int = 6, seed: int = 0) -> pathlib.Path:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    trajs = [str(EXAMPLE_TRAJECTORY)] if EXAMPLE_TRAJECTORY.is_file() else []
+    env = Env(EnvConfig(), backend="native", trajectories=trajs)
+    pats = [p for p in PATTERNS if p != "trajectory" or trajs]
+    lo, hi = np.asarray(env.cfg.mover_area_low), np.asarray(env.cfg.mover_area_high)
+    fig, axes = plt.subplots(2, 4, figsize=(13, 4.6), sharex=True, sharey=True)
+    axes = axes.ravel()
+    for ax in axes[len(pats):]:
+        ax.axis("off")
+    for ax, p in zip(axes, pats):
+        # a user trajectory is followed exactly at full speed ratio; other patterns at 0.3-0.5
+        tracks = pattern_tracks(env, p, 1 if p == "trajectory" else episodes, seed,
+                                ratio=(0.9, 1.0) if p == "trajectory" else (0.3, 0.5))
+        for k, tr in enumerate(tracks):
+            ax.plot(tr[:, 1], tr[:, 0], lw=1.2, color=f"C{k}")
+            ax.plot(tr[0, 1], tr[0, 0], "o", ms=3, color=f"C{k}")
+        ax.add_patch(plt.Rectangle((lo[1], lo[0]), hi[1] - lo[1], hi[0] - lo[0], fill=False, ls="--", color="0.5"))
+        title = "trajectory (figure_eight.csv)" if p == "trajectory" else p.replace("_", " ")
+        ax.set_title(title, fontsize=10)
+        ax.set_xlim(-0.5, 0.5)
+        ax.set_ylim(0.2, 0.6)
+        ax.set_aspect("equal")
+    for ax in axes[4:]:
+        ax.set_xlabel("y (m)")
+    for ax in axes[::4]:
+        ax.set_ylabel("x (m) from robot base")
+    fig.suptitle(f"Plate trajectories of the scripted movers (top view, {episodes} episodes each, "
+                 f"speed ratio 0.3-0.5, dots = start, dashed = mover area), executed in the physics", fontsize=10)
+    fig.tight_layout()
+    out = pathlib.Path(out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=out.suffix)  # atomic write
+    os.close(fd)
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, out)
+    return out

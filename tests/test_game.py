@@ -1,0 +1,165 @@
+"""Game rules: rewards on constructed states, ramming pushes the object off, determinism."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jax_env import game, movers, objects
+from jax_env.config import EnvConfig
+from jax_env.scene import Layout, quat_to_mat
+
+
+def _geo(tcp, opos, half=(0.05, 0.05, 0.05)):
+    tcp, opos, half = (jnp.asarray(v, jnp.float32) for v in (tcp, opos, half))
+    R = jnp.eye(3)
+    return dict(tcp=tcp, opos=opos, R_o=R, half=half, kp=game.keypoints(opos, R, half))
+
+
+NO_CONTACT = jnp.zeros(9, bool)
+PADS = NO_CONTACT.at[0].set(True).at[1].set(True)
+TOP = Layout.plate_top
+
+
+def test_ogar_reward_far_from_object():
+    cfg = EnvConfig()
+    r = game.rewards(cfg, _geo([0.4, 0.0, 0.4], [0.4, 0.1, 0.07]), 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    # d12 to the top centre (0.4, 0.1, 0.12): sqrt(0.1^2 + 0.28^2)
+    d = np.hypot(0.1, 0.28)
+    assert float(r["d12"]) == pytest.approx(d, abs=1e-6)
+    assert float(r["r1"]) == pytest.approx(-d + cfg.p_time, abs=1e-6)
+    assert float(r["r2"]) == pytest.approx(d, abs=1e-6)  # far: no P_close
+    assert not bool(r["success"]) and not bool(r["fell"])
+
+
+def test_ogar_reward_inside_box_and_close_mover_penalty():
+    cfg = EnvConfig()
+    r = game.rewards(cfg, _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07]), 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    assert bool(r["in_box"])
+    assert float(r["r1"]) == pytest.approx(cfg.r_box + cfg.p_time, abs=1e-6)
+    d = float(np.sqrt(0.01 ** 2 + 0.03 ** 2))
+    assert float(r["r2"]) == pytest.approx(d - cfg.d_safe, abs=1e-6)
+
+
+def test_collision_penalty_and_its_ablation():
+    cfg = EnvConfig()
+    touch = NO_CONTACT.at[4].set(True)  # the hand touches the object
+    geo = _geo([0.4, 0.2, 0.2], [0.4, 0.0, 0.07])
+    r = game.rewards(cfg, geo, 0.07, 1.0, touch, touch, TOP)
+    base = -float(r["d12"]) + cfg.p_time
+    assert bool(r["collided"])
+    assert float(r["r1"]) == pytest.approx(base + cfg.p_coll, abs=1e-6)
+    r = game.rewards(dataclasses.replace(cfg, collision_check=False), geo, 0.07, 1.0, touch, touch, TOP)
+    assert float(r["r1"]) == pytest.approx(base, abs=1e-6)
+    # pads touching a closed gripper is a grasp, not a collision
+    r = game.rewards(cfg, geo, 0.07, 0.0, PADS, PADS, TOP)
+    assert not bool(r["collided"])
+
+
+def test_success_fall_and_vanilla():
+    cfg = EnvConfig()
+    lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
+    r = game.rewards(cfg, lifted, 0.07, 0.0, PADS, PADS, TOP)
+    assert bool(r["success"]) and float(r["r1"]) == pytest.approx(cfg.r_success)
+    r = game.rewards(cfg, lifted, 0.07, 1.0, PADS, PADS, TOP)  # gripper open: not a grasp
+    assert not bool(r["success"])
+    fallen = _geo([0.4, 0.0, 0.3], [0.7, 0.0, -0.15])
+    r = game.rewards(cfg, fallen, 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    assert bool(r["fell"]) and float(r["r1"]) == pytest.approx(cfg.p_out)
+    van = dataclasses.replace(cfg, reward="vanilla", mover_reward="zero_sum")
+    geo = _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07])  # inside the box: vanilla has no R_b
+    r = game.rewards(van, geo, 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    assert float(r["r1"]) == pytest.approx(-float(r["d12"]), abs=1e-6)
+    assert float(r["r2"]) == pytest.approx(-float(r["r1"]), abs=1e-6)
+
+
+class Rammer:
+    """Scripted bully: above a point 0.16 m beside the object, down to 6 cm, then through it along y
+    (towards the middle of the workspace, so the robot's area never stops the push)."""
+
+    def __init__(self, s):
+        opos = np.asarray(s.game.qpos[:, Layout.obj_pos])
+        self.dir = np.where(opos[:, 1] > 0, -1.0, 1.0)
+        self.side = opos - 0.16 * self.dir[:, None] * np.array([0.0, 1.0, 0.0])
+        self.side[:, 2] = 0.06
+        self.phase = np.zeros(len(opos), int)  # 0 over the side point, 1 descend, 2 push
+
+    def __call__(self, s):
+        tcp = np.asarray(s.game.cmd_pos)
+        high = self.side.copy()
+        high[:, 2] = 0.25
+        target = np.where((self.phase == 0)[:, None], high, self.side)
+        err = np.linalg.norm(target - tcp, axis=1)
+        self.phase = np.where((self.phase < 2) & (err < 0.005), self.phase + 1, self.phase)
+        d = (target - tcp) / 0.0075
+        # push along y, steering in x after the object (it may turn or tip while pushed)
+        opos = np.asarray(s.game.qpos[:, Layout.obj_pos])
+        steer = np.clip((opos[:, 0] - tcp[:, 0]) / 0.0075, -1.0, 1.0)
+        push = np.stack([steer, self.dir, np.zeros_like(steer)], 1)
+        d = np.where((self.phase == 2)[:, None], push, d)
+        d = d * np.minimum(1.0, 1.0 / (np.linalg.norm(d, axis=1, keepdims=True) + 1e-9))
+        R = jax.vmap(quat_to_mat)(s.game.qpos[:, Layout.obj_quat])
+        yaw = np.asarray(jax.vmap(game.yaw_of)(R))
+        c, sn = np.cos(-yaw), np.sin(-yaw)
+        d_obj = np.stack([c * d[:, 0] - sn * d[:, 1], sn * d[:, 0] + c * d[:, 1], d[:, 2]], 1)
+        n = len(d)
+        return jnp.asarray(np.concatenate([d_obj, np.zeros((n, 1)), -np.ones((n, 1))], 1), jnp.float32)
+
+
+def test_ramming_pushes_the_object_off(native_env):
+    env = native_env
+    names = ["sugar_box", "mustard_bottle", "rubiks_cube", "power_drill"]
+    ids = jnp.asarray([objects.NAMES.index(n) for n in names], jnp.int32)
+    n = len(names)
+    cells = env.cells(n).replace(obj=ids, ratio_lo=jnp.zeros(n), ratio_hi=jnp.zeros(n))
+    s = env.reset(jax.random.key(3), cells=cells)
+    ram = Rammer(s)
+    fell = np.zeros(n, bool)
+    collided = np.zeros(n, bool)
+    reward_at_fall = np.zeros(n)
+    for _ in range(250):
+        s = env.step(s, ram(s))
+        f = np.asarray(s.game.fell) & ~fell
+        reward_at_fall[f] = np.asarray(s.game.reward_robot)[f]
+        collided |= np.asarray(s.game.collided) & ~fell
+        fell |= f
+        if fell.all():
+            break
+    assert fell.all(), f"a robot that rams the object must push it off the plate: {dict(zip(names, fell))}"
+    assert collided.all(), "ramming is a robot-object collision"
+    np.testing.assert_allclose(reward_at_fall, env.cfg.p_out)
+
+
+def test_same_seed_same_rollout(native_env):
+    env = native_env
+
+    def roll(seed):
+        s = env.reset(jax.random.key(seed), batch=4)
+        out = []
+        for i in range(15):
+            a = jax.random.uniform(jax.random.key(100 + i), (4, 5), minval=-1, maxval=1)
+            s = env.step(s, a)
+            out.append(np.asarray(s.game.obs_robot))
+        return np.stack(out), np.asarray(s.game.qpos)
+
+    a, qa = roll(7)
+    b, qb = roll(7)
+    c, _ = roll(8)
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(qa, qb)
+    assert not np.allclose(a, c)
+
+
+def test_robot_stays_in_its_area(native_env):
+    env = native_env
+    s = env.reset(jax.random.key(5), batch=8)
+    lo, hi = np.asarray(env.cfg.robot_area_low), np.asarray(env.cfg.robot_area_high)
+    for i in range(40):
+        a = jnp.tile(jnp.array([[1.0, 1.0, -1.0, 1.0, 1.0]]), (8, 1))  # push out of the area
+        s = env.step(s, a)
+        cmd = np.asarray(s.game.cmd_pos)
+        assert np.all(cmd >= lo - 1e-6) and np.all(cmd <= hi + 1e-6)
