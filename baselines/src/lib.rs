@@ -1,7 +1,161 @@
 //! Classical dynamic-grasping baselines for the move-and-grasp benchmark.
 //!
-//! `kinematics` is the Franka Panda's forward kinematics and Jacobian, built from the same
-//! kinematic parameters as the MJCF scene (`jax_env/assets/scene.xml`) and tested against
-//! MuJoCo's own tool-centre-point positions (`tests/fixtures/panda_fk.json`).
+//! Every baseline is a [`Controller`]: each control step it reads an [`Obs`] (the ground-truth
+//! state the RL policies see in state mode, as plain numbers) and returns the same robot action
+//! `[x, y, z, θ, g]` as a learned policy, under the same velocity limits, so comparisons are
+//! fair. [`act_batch`] runs one controller per environment in parallel with rayon.
+//!
+//! - `kinematics`: the Panda's forward kinematics and Jacobian (same parameters as the scene).
+//! - `ukf`: the unscented Kalman filter over the object's planar motion.
+//! - `ukf_cp`: UKF+CP, prediction plus a PID tracker and a top-down grasp.
 
 pub mod kinematics;
+pub mod ukf;
+pub mod ukf_cp;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Length of one observation row handed over by the environment.
+pub const OBS_DIM: usize = 12;
+
+#[derive(Debug, Error, PartialEq)]
+pub enum ObsError {
+    #[error("observation row has {got} numbers, expected {OBS_DIM}")]
+    Length { got: usize },
+    #[error("observation row holds a non-finite number at column {0}")]
+    NotFinite(usize),
+    #[error("object id {id} has no grasp (the table has {n} objects)")]
+    Object { id: usize, n: usize },
+}
+
+/// One environment's state at a control step, world frame (robot base at the origin).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Obs {
+    /// Control steps since the episode began (0 on the first step of an episode).
+    pub step: u32,
+    pub tcp: [f64; 3],
+    pub tcp_yaw: f64,
+    /// Jaw opening (m, sum of both fingers).
+    pub jaw: f64,
+    pub obj_pos: [f64; 3],
+    pub obj_yaw: f64,
+    pub obj_id: usize,
+    /// Object height at the episode's start (success means lifting it above this).
+    pub obj_z0: f64,
+}
+
+impl Obs {
+    /// Parses `[step, tcp x y z, tcp yaw, jaw, obj x y z, obj yaw, obj id, obj z0]`.
+    pub fn from_row(r: &[f64]) -> Result<Obs, ObsError> {
+        if r.len() != OBS_DIM {
+            return Err(ObsError::Length { got: r.len() });
+        }
+        if let Some(i) = r.iter().position(|x| !x.is_finite()) {
+            return Err(ObsError::NotFinite(i));
+        }
+        Ok(Obs {
+            step: r[0].max(0.0) as u32,
+            tcp: [r[1], r[2], r[3]],
+            tcp_yaw: r[4],
+            jaw: r[5],
+            obj_pos: [r[6], r[7], r[8]],
+            obj_yaw: r[9],
+            obj_id: r[10].max(0.0) as usize,
+            obj_z0: r[11],
+        })
+    }
+}
+
+/// The robot action `[x, y, z, θ, g]` in [-1, 1]: TCP velocity in the object's yaw frame over
+/// the speed limit, yaw rate over its limit, and the gripper (> 0 open).
+pub type Action = [f64; 5];
+
+/// The action interface's limits, as configured in the environment.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Limits {
+    pub control_dt: f64,
+    pub robot_speed: f64,
+    pub robot_yaw_rate: f64,
+    pub area_low: [f64; 3],
+    pub area_high: [f64; 3],
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            control_dt: 0.05,
+            robot_speed: 0.15,
+            robot_yaw_rate: 0.75,
+            area_low: [0.2, -0.5, 0.055],
+            area_high: [0.6, 0.5, 0.3],
+        }
+    }
+}
+
+impl Limits {
+    /// Turns a world-frame TCP velocity and yaw rate into a normalised action.
+    pub fn action(&self, v_world: [f64; 3], yaw_rate: f64, obj_yaw: f64, open: bool) -> Action {
+        let (c, s) = (obj_yaw.cos(), obj_yaw.sin());
+        // the action is expressed in the object's yaw frame: rotate by -yaw
+        let mut a = [
+            (c * v_world[0] + s * v_world[1]) / self.robot_speed,
+            (-s * v_world[0] + c * v_world[1]) / self.robot_speed,
+            v_world[2] / self.robot_speed,
+        ];
+        let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        if n > 1.0 {
+            a.iter_mut().for_each(|x| *x /= n);
+        }
+        [a[0], a[1], a[2], (yaw_rate / self.robot_yaw_rate).clamp(-1.0, 1.0), if open { 1.0 } else { -1.0 }]
+    }
+}
+
+/// A predefined grasp of one object: TCP position in the object frame and yaw about its z axis.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GraspSpec {
+    pub pos: [f64; 3],
+    pub yaw: f64,
+    pub width: f64,
+}
+
+/// A per-environment controller.
+pub trait Controller: Send {
+    /// Called at every control step; a step of 0 starts a new episode.
+    fn act(&mut self, obs: &Obs) -> Action;
+}
+
+/// One action per environment, computed in parallel.
+pub fn act_batch<C: Controller>(ctrls: &mut [C], obs: &[Obs]) -> Vec<Action> {
+    ctrls.par_iter_mut().zip(obs.par_iter()).map(|(c, o)| c.act(o)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn obs_rows_are_validated() {
+        assert_eq!(Obs::from_row(&[0.0; 5]), Err(ObsError::Length { got: 5 }));
+        let mut r = [0.0; OBS_DIM];
+        r[3] = f64::NAN;
+        assert_eq!(Obs::from_row(&r), Err(ObsError::NotFinite(3)));
+        r[3] = 0.2;
+        r[10] = 4.0;
+        assert_eq!(Obs::from_row(&r).unwrap().obj_id, 4);
+    }
+
+    #[test]
+    fn actions_are_in_the_object_frame_and_bounded() {
+        let l = Limits::default();
+        let yaw = std::f64::consts::FRAC_PI_2;
+        let a = l.action([0.0, 0.15, 0.0], 0.0, yaw, true);
+        assert!((a[0] - 1.0).abs() < 1e-12 && a[1].abs() < 1e-12, "{a:?}");
+        let a = l.action([1.0, 1.0, 1.0], 5.0, 0.0, false);
+        assert!(((a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt() - 1.0).abs() < 1e-12);
+        assert_eq!((a[3], a[4]), (1.0, -1.0));
+    }
+}

@@ -8,7 +8,7 @@ use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
 
 /// A Python exception as a readable error (type, message and the Python traceback's last line).
-fn py_error(py: Python<'_>, err: PyErr, what: &str) -> anyhow::Error {
+pub fn py_error(py: Python<'_>, err: PyErr, what: &str) -> anyhow::Error {
     let kind = err.get_type(py).name().map(|n| n.to_string()).unwrap_or_else(|_| "Exception".into());
     anyhow!("{what}: {kind}: {}", err.value(py))
 }

@@ -29,8 +29,42 @@ pub enum Command {
         #[command(subcommand)]
         what: FigureCommand,
     },
+    /// Run a classical baseline controller over episodes and print SR and AEL.
+    Baseline(BaselineArgs),
     /// The main job on the embedded defaults (what `make demo` runs).
     Demo(DemoArgs),
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
+pub enum Method {
+    /// Unscented Kalman filter prediction + PID tracking and a top-down grasp.
+    UkfCp,
+}
+
+#[derive(Args, Debug)]
+pub struct BaselineArgs {
+    #[arg(value_enum)]
+    pub method: Method,
+    /// Plate motion: `still` or a scripted pattern (line, sine, circle, arc, oval, ...).
+    #[arg(long, default_value = "line")]
+    pub pattern: String,
+    /// Speed ratio: a value R, or an interval LO:HI sampled uniformly in (LO, HI].
+    #[arg(long, default_value = "0.2")]
+    pub speed_ratio: String,
+    /// Object name, or `all` (then `--episodes` per object).
+    #[arg(long, default_value = "all")]
+    pub object: String,
+    #[arg(long, default_value_t = 10)]
+    pub episodes: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Gains of the baselines (TOML; unknown keys are errors).
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: Backend,
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -212,13 +246,110 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         json: false,
     };
     let code = env_check(py, &check)?;
+    for (pattern, ratio) in [("line", "0.2"), ("arc", "0.1:0.3")] {
+        println!("== UKF+CP baseline, {pattern} ==");
+        baseline_cmd(py, &BaselineArgs {
+            method: Method::UkfCp,
+            pattern: pattern.into(),
+            speed_ratio: ratio.into(),
+            object: "all".into(),
+            episodes: 3,
+            seed: 0,
+            config: None,
+            backend: Backend::Auto,
+            json: false,
+        })?;
+    }
     println!("== motion patterns ==");
     figure_patterns(py, &PatternsArgs { out: format!("{}/patterns.png", a.out), episodes: 6, seed: 0 })?;
     Ok(code)
 }
 
+/// `R` or `LO:HI` as a speed interval (LO, HI]; a single value gives LO = HI = R.
+pub fn parse_speed(s: &str) -> Result<(f64, f64)> {
+    let parse = |x: &str| -> Result<f64> {
+        let v: f64 = x.trim().parse().map_err(|_| anyhow::anyhow!("--speed-ratio: {x:?} is not a number"))?;
+        if !(0.0..=1.0).contains(&v) {
+            bail!("--speed-ratio must lie in [0, 1], got {v}");
+        }
+        Ok(v)
+    };
+    match s.split_once(':') {
+        Some((a, b)) => {
+            let (lo, hi) = (parse(a)?, parse(b)?);
+            if lo >= hi {
+                bail!("--speed-ratio interval {s} needs LO < HI");
+            }
+            Ok((lo, hi))
+        }
+        None => {
+            let v = parse(s)?;
+            Ok((v, v))
+        }
+    }
+}
+
+fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
+    use crate::backend::PyBackend;
+    use crate::baseline::{run, sr_ael, ukf_cp_controllers, BaselinesConfig, Motion};
+
+    if a.episodes == 0 {
+        bail!("--episodes must be positive");
+    }
+    let (mut lo, mut hi) = parse_speed(&a.speed_ratio)?;
+    let cfg = match &a.config {
+        Some(p) => BaselinesConfig::load(p)?,
+        None => BaselinesConfig::default(),
+    };
+    let b = PyBackend::new(py, &json!({"backend": a.backend.name()}).to_string())?;
+    let pattern = if a.pattern == "still" {
+        (lo, hi) = (0.0, 0.0);
+        b.pattern_id("line")?
+    } else {
+        b.pattern_id(&a.pattern)?
+    };
+    let objs: Vec<usize> = if a.object == "all" {
+        (0..b.info.objects.len()).collect()
+    } else {
+        a.object.split(',').map(|o| b.object_id(o.trim())).collect::<Result<_>>()?
+    };
+    let slots: Vec<usize> = objs.iter().flat_map(|&o| std::iter::repeat_n(o, a.episodes)).collect();
+    let t0 = std::time::Instant::now();
+    let ctrls = match a.method {
+        Method::UkfCp => ukf_cp_controllers(&b, &cfg, slots.len()),
+    };
+    let ep = run(&b, ctrls, &slots, &Motion { pattern, lo, hi }, a.seed)?;
+    let max = b.info.max_steps;
+    let mut rows = Vec::new();
+    for &o in &objs {
+        let idx: Vec<usize> = (0..slots.len()).filter(|&i| slots[i] == o).collect();
+        let s: Vec<bool> = idx.iter().map(|&i| ep.success[i]).collect();
+        let l: Vec<u32> = idx.iter().map(|&i| ep.length[i]).collect();
+        let (sr, ael) = sr_ael(&s, &l, max);
+        let fell = idx.iter().filter(|&&i| ep.fell[i]).count();
+        rows.push(json!({"object": b.info.objects[o], "episodes": idx.len(), "sr": sr, "ael": ael, "fell": fell}));
+    }
+    let (sr, ael) = sr_ael(&ep.success, &ep.length, max);
+    let summary = json!({"method": format!("{:?}", a.method), "pattern": a.pattern, "speed_ratio": [lo, hi],
+                         "backend": b.info.backend, "device": b.info.device, "sr": sr, "ael": ael,
+                         "wall_s": t0.elapsed().as_secs_f64(), "per_object": rows});
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        println!("{:?} on {} at speed ratio {lo}..{hi} ({} backend)", a.method, a.pattern, b.info.backend);
+        println!("{:<18} {:>8} {:>6} {:>7} {:>5}", "object", "episodes", "SR", "AEL", "fell");
+        for r in &rows {
+            println!("{:<18} {:>8} {:>6.2} {:>7.1} {:>5}", r["object"].as_str().unwrap_or("?"), r["episodes"].as_u64().unwrap_or(0),
+                     r["sr"].as_f64().unwrap_or(0.0), r["ael"].as_f64().unwrap_or(0.0), r["fell"].as_u64().unwrap_or(0));
+        }
+        println!("{:<18} {:>8} {:>6.2} {:>7.1}", "all", slots.len(), sr, ael);
+    }
+    Ok(0)
+}
+
 fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
     match command {
+        Command::Baseline(a) => baseline_cmd(py, &a),
         Command::EnvCheck(a) => env_check(py, &a),
         Command::Bench { what: BenchCommand::Env(a) } => bench_env(py, &a),
         Command::Figure { what: FigureCommand::Patterns(a) } => figure_patterns(py, &a),
@@ -241,6 +372,15 @@ mod tests {
             }
             _ => panic!("wrong command"),
         }
+    }
+
+    #[test]
+    fn speed_ratio_values_and_intervals() {
+        assert_eq!(parse_speed("0.2").unwrap(), (0.2, 0.2));
+        assert_eq!(parse_speed("0.1:0.3").unwrap(), (0.1, 0.3));
+        assert!(parse_speed("0.3:0.1").is_err());
+        assert!(parse_speed("1.5").is_err());
+        assert!(parse_speed("fast").is_err());
     }
 
     #[test]

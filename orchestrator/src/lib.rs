@@ -4,6 +4,8 @@
 //! Built by maturin as the abi3 extension module `jax_env._grasparl`; the console script
 //! `grasparl` (see `jax_env/cli.py`) hands `sys.argv` to [`run`].
 
+pub mod backend;
+pub mod baseline;
 pub mod bridge;
 pub mod cli;
 pub mod report;

@@ -1,0 +1,121 @@
+//! `grasparl baseline`: runs a classical controller over a batch of episodes of the game.
+//!
+//! One controller per environment; each control step the batch's observations come from the
+//! Python backend, the actions are computed in parallel (rayon, `baselines::act_batch`), and
+//! handed back to the batched environment step. Each slot's first episode is recorded.
+
+use std::path::Path;
+
+use anyhow::{bail, Context, Result};
+use baselines::ukf_cp::{UkfCp, UkfCpConfig};
+use baselines::{act_batch, Controller};
+use serde::{Deserialize, Serialize};
+
+use crate::backend::PyBackend;
+
+/// `configs/baselines.toml`: gains of each baseline (unknown keys are errors).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct BaselinesConfig {
+    pub ukf_cp: UkfCpConfig,
+}
+
+impl BaselinesConfig {
+    pub fn load(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    }
+}
+
+/// Outcome of each recorded episode.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Episodes {
+    pub object: Vec<usize>,
+    pub success: Vec<bool>,
+    pub length: Vec<u32>,
+    pub fell: Vec<bool>,
+    pub collided: Vec<bool>,
+}
+
+/// Success rate and average episode length (a failure counts the episode limit), SPEC §6.
+pub fn sr_ael(success: &[bool], length: &[u32], max_steps: u32) -> (f64, f64) {
+    let n = success.len().max(1) as f64;
+    let sr = success.iter().filter(|s| **s).count() as f64 / n;
+    let ael = success.iter().zip(length).map(|(s, l)| if *s { *l as f64 } else { max_steps as f64 }).sum::<f64>() / n;
+    (sr, ael)
+}
+
+/// A slot's plate motion: pattern id and speed interval.
+pub struct Motion {
+    pub pattern: usize,
+    pub lo: f64,
+    pub hi: f64,
+}
+
+pub fn run<C: Controller>(
+    b: &PyBackend<'_>,
+    mut ctrls: Vec<C>,
+    objects: &[usize],
+    motion: &Motion,
+    seed: u64,
+) -> Result<Episodes> {
+    let n = objects.len();
+    if ctrls.len() != n {
+        bail!("{} controllers for {n} environments", ctrls.len());
+    }
+    let pats = vec![motion.pattern; n];
+    let mut obs = b.reset(seed, objects, &pats, &vec![motion.lo; n], &vec![motion.hi; n])?;
+    let mut ep = Episodes { object: objects.to_vec(), success: vec![false; n], length: vec![b.info.max_steps; n], fell: vec![false; n], collided: vec![false; n] };
+    let mut finished = vec![false; n];
+    for _ in 0..b.info.max_steps {
+        let actions = act_batch(&mut ctrls, &obs);
+        let r = b.step(&actions)?;
+        for (i, fin) in finished.iter_mut().enumerate() {
+            if *fin {
+                continue;
+            }
+            ep.collided[i] |= r.collided[i];
+            if r.done[i] {
+                *fin = true;
+                ep.success[i] = r.success[i];
+                ep.length[i] = r.length[i];
+                ep.fell[i] = r.fell[i];
+            }
+        }
+        obs = r.obs;
+        if finished.iter().all(|f| *f) {
+            break;
+        }
+    }
+    Ok(ep)
+}
+
+pub fn ukf_cp_controllers(b: &PyBackend<'_>, cfg: &BaselinesConfig, n: usize) -> Vec<UkfCp> {
+    (0..n).map(|_| UkfCp::new(cfg.ukf_cp.clone(), b.info.limits, b.info.grasps.clone())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sr_and_ael_count_failures_at_the_limit() {
+        let (sr, ael) = sr_ael(&[true, false, true, false], &[50, 20, 70, 300], 300);
+        assert_eq!(sr, 0.5);
+        assert_eq!(ael, (50.0 + 300.0 + 70.0 + 300.0) / 4.0);
+    }
+
+    #[test]
+    fn shipped_config_is_the_default() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/baselines.toml");
+        assert_eq!(BaselinesConfig::load(&path).unwrap(), BaselinesConfig::default());
+    }
+
+    #[test]
+    fn config_rejects_unknown_keys_with_the_line() {
+        let err = toml::from_str::<BaselinesConfig>("[ukf_cp]\nkp = 3.0\nkq = 1.0\n").unwrap_err().to_string();
+        assert!(err.contains("kq") && err.contains("line 3"), "{err}");
+        let ok: BaselinesConfig = toml::from_str("[ukf_cp]\nkp = 3.0\n").unwrap();
+        assert_eq!(ok.ukf_cp.kp, 3.0);
+    }
+}
