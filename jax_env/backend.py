@@ -8,7 +8,8 @@ numbers and lists and gets plain lists (or JSON strings for records) back, once 
     rows, done, success, length, fell, collided = b.step(actions)   # actions: [[x, y, z, θ, g], ...]
 
 Observation rows for the classical baselines are the ground-truth state of SPEC's state mode:
-`[step, tcp x y z, tcp yaw, jaw, obj x y z, obj yaw, obj id, obj z0]` (world frame).
+`[step, tcp x y z, tcp yaw, jaw, obj x y z, obj yaw, obj id, obj z0, q1..q7]` (world frame,
+arm joint angles last).
 """
 
 from __future__ import annotations
@@ -37,6 +38,7 @@ def _rows(g: game.Game) -> jax.Array:
     return jnp.concatenate([
         g.t[:, None].astype(jnp.float32), g.obs_robot[:, :3], tcp_yaw[:, None], g.obs_robot[:, 36:37],
         g.qpos[:, Layout.obj_pos], obj_yaw[:, None], g.obj_id[:, None].astype(jnp.float32), g.obj_z0[:, None],
+        g.qpos[:, Layout.arm_q],
     ], 1)
 
 
@@ -67,6 +69,7 @@ class Backend:
             "limits": {"control_dt": c.control_dt, "robot_speed": c.robot_speed,
                        "robot_yaw_rate": c.robot_yaw_rate, "area_low": list(c.robot_area_low),
                        "area_high": list(c.robot_area_high)},
+            "shapes": [_shapes(o) for o in objects.OBJECTS],
             "grasps": [{"pos": [float(x) for x in t.grasp_pos[k]], "yaw": float(t.grasp_yaw[k]),
                         "width": float(t.grasp_width[k])} for k in range(len(objects.NAMES))],
         })
@@ -93,6 +96,15 @@ class Backend:
         return (np.asarray(self._rows(g), np.float64).tolist(), np.asarray(g.done).tolist(),
                 np.asarray(g.success).tolist(), np.asarray(s.final_t).tolist(),
                 np.asarray(g.fell).tolist(), np.asarray(g.collided).tolist())
+
+
+def _shapes(o: objects.YcbObject) -> list[dict[str, Any]]:
+    """The object's collision primitives in its frame (for grasp generation)."""
+    out = [{"kind": "box", "pos": list(map(float, b.pos)), "half": list(map(float, b.size))} for b in o.boxes]
+    if o.capsule is not None:
+        r, hz = o.capsule.size
+        out.append({"kind": "capsule", "pos": list(map(float, o.capsule.pos)), "half": [float(r), float(r), float(hz + r)]})
+    return out
 
 
 def pattern_id(name: str) -> int:

@@ -100,6 +100,57 @@ pub fn fk_jacobian(q: &[f64; 7]) -> (Pose, Jacobian) {
     (pose, jac)
 }
 
+/// The home posture (TCP above the middle of the mover area, pointing down).
+pub const Q_HOME: [f64; 7] = [0.0, 0.25, 0.0, -2.3, 0.0, 2.55, std::f64::consts::FRAC_PI_4];
+
+/// A top-down TCP orientation with jaw yaw `yaw`: Rz(yaw) * diag(1, -1, -1).
+pub fn top_down(yaw: f64) -> Matrix3<f64> {
+    let (c, s) = (yaw.cos(), yaw.sin());
+    Matrix3::new(c, s, 0.0, s, -c, 0.0, 0.0, 0.0, -1.0)
+}
+
+/// Result of an inverse-kinematics solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkSolution {
+    pub q: [f64; 7],
+    /// Remaining position error (m) and orientation error (rad).
+    pub pos_err: f64,
+    pub rot_err: f64,
+    /// Smallest distance of a joint to its limit, over the joint range (0..0.5).
+    pub margin: f64,
+}
+
+/// Damped least squares towards a top-down pose from `q0`, as the environment's IK does.
+pub fn ik_top_down(q0: &[f64; 7], pos: &Vector3<f64>, yaw: f64, iters: usize) -> IkSolution {
+    let r_des = top_down(yaw);
+    let mut q = *q0;
+    let lam2 = 0.02_f64 * 0.02;
+    let (mut pe, mut re) = (f64::INFINITY, f64::INFINITY);
+    for _ in 0..iters {
+        let (pose, j) = fk_jacobian(&q);
+        let r = pose.rot;
+        let e_rot = 0.5
+            * (r.column(0).cross(&r_des.column(0)) + r.column(1).cross(&r_des.column(1)) + r.column(2).cross(&r_des.column(2)));
+        let e_pos = pos - pose.pos;
+        pe = e_pos.norm();
+        re = e_rot.norm();
+        if pe < 1e-4 && re < 1e-3 {
+            break;
+        }
+        let e = nalgebra::Vector6::new(e_pos[0], e_pos[1], e_pos[2], e_rot[0], e_rot[1], e_rot[2]);
+        let a = j * j.transpose() + nalgebra::Matrix6::identity() * lam2;
+        let Some(ch) = a.cholesky() else { break };
+        let dq = j.transpose() * ch.solve(&e);
+        for k in 0..7 {
+            q[k] = (q[k] + dq[k]).clamp(Q_LOW[k] + 0.02, Q_HIGH[k] - 0.02);
+        }
+    }
+    let margin = (0..7)
+        .map(|k| ((q[k] - Q_LOW[k]).min(Q_HIGH[k] - q[k])) / (Q_HIGH[k] - Q_LOW[k]))
+        .fold(f64::INFINITY, f64::min);
+    IkSolution { q, pos_err: pe, rot_err: re, margin }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -152,6 +203,20 @@ mod tests {
                 assert!((w[i] - jac[(3 + i, k)]).abs() < 1e-4, "joint {k} ang {i}");
             }
         }
+    }
+
+    #[test]
+    fn ik_reaches_top_down_poses_in_the_workspace() {
+        for (x, y, z, yaw) in [(0.4, 0.0, 0.25, 0.0), (0.3, -0.3, 0.1, 1.0), (0.55, 0.35, 0.08, -0.7)] {
+            let s = ik_top_down(&Q_HOME, &Vector3::new(x, y, z), yaw, 200);
+            assert!(s.pos_err < 1e-3 && s.rot_err < 1e-2, "({x}, {y}, {z}, {yaw}): {s:?}");
+            let p = fk(&s.q);
+            assert!((p.pos - Vector3::new(x, y, z)).norm() < 1e-3);
+            assert!((p.rot - top_down(yaw)).norm() < 2e-2);
+        }
+        // far outside the arm's reach: the solve reports its error rather than pretending
+        let s = ik_top_down(&Q_HOME, &Vector3::new(1.5, 0.0, 0.1), 0.0, 100);
+        assert!(s.pos_err > 0.3);
     }
 
     #[test]

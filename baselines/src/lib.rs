@@ -9,7 +9,10 @@
 //! - `ukf`: the unscented Kalman filter over the object's planar motion.
 //! - `ukf_cp`: UKF+CP, prediction plus a PID tracker and a top-down grasp.
 
+pub mod dgrma;
+pub mod grasp_db;
 pub mod kinematics;
+pub mod reachability;
 pub mod ukf;
 pub mod ukf_cp;
 
@@ -18,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Length of one observation row handed over by the environment.
-pub const OBS_DIM: usize = 12;
+pub const OBS_DIM: usize = 19;
 
 #[derive(Debug, Error, PartialEq)]
 pub enum ObsError {
@@ -44,10 +47,12 @@ pub struct Obs {
     pub obj_id: usize,
     /// Object height at the episode's start (success means lifting it above this).
     pub obj_z0: f64,
+    /// Arm joint angles (rad).
+    pub q: [f64; 7],
 }
 
 impl Obs {
-    /// Parses `[step, tcp x y z, tcp yaw, jaw, obj x y z, obj yaw, obj id, obj z0]`.
+    /// Parses `[step, tcp x y z, tcp yaw, jaw, obj x y z, obj yaw, obj id, obj z0, q1..q7]`.
     pub fn from_row(r: &[f64]) -> Result<Obs, ObsError> {
         if r.len() != OBS_DIM {
             return Err(ObsError::Length { got: r.len() });
@@ -64,6 +69,7 @@ impl Obs {
             obj_yaw: r[9],
             obj_id: r[10].max(0.0) as usize,
             obj_z0: r[11],
+            q: [r[12], r[13], r[14], r[15], r[16], r[17], r[18]],
         })
     }
 }
@@ -113,6 +119,22 @@ impl Limits {
     }
 }
 
+/// The environment keeps the commanded jaw yaw within this range (rad).
+pub const JAW_YAW_LIMIT: f64 = 2.6;
+
+/// The jaw yaw to aim for: of the two equivalent yaws of a parallel jaw (`desired` and
+/// `desired + pi`), the one nearer `current` that stays inside the jaw's yaw range.
+pub fn jaw_target(current: f64, desired: f64) -> f64 {
+    let near = current + ukf::wrap(2.0 * (desired - current)) / 2.0;
+    let other = near - std::f64::consts::PI * (near - current).signum();
+    let lim = JAW_YAW_LIMIT - 0.1;
+    if near.abs() <= lim || other.abs() > lim {
+        near
+    } else {
+        other
+    }
+}
+
 /// A predefined grasp of one object: TCP position in the object frame and yaw about its z axis.
 #[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -122,10 +144,47 @@ pub struct GraspSpec {
     pub width: f64,
 }
 
+/// Detects a descent that has stopped making progress close to the grasp (the fingers rest on
+/// the object or the arm is at the bottom of its area): then the gripper closes where it is.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stall {
+    best: Option<f64>,
+    steps: u32,
+}
+
+impl Stall {
+    /// Feed the distance to the grasp each step; true once it has not improved by 1 mm for six
+    /// steps while within 2 cm.
+    pub fn stalled(&mut self, dist: f64) -> bool {
+        match self.best {
+            Some(b) if dist > b - 1e-3 => self.steps += 1,
+            _ => {
+                self.best = Some(dist);
+                self.steps = 0;
+            }
+        }
+        dist < 0.02 && self.steps >= 6
+    }
+}
+
 /// A per-environment controller.
 pub trait Controller: Send {
     /// Called at every control step; a step of 0 starts a new episode.
     fn act(&mut self, obs: &Obs) -> Action;
+    /// The controller's current phase, for diagnostics.
+    fn phase_name(&self) -> &'static str {
+        ""
+    }
+}
+
+/// Writes a file atomically: a temporary file in the same folder, then a rename.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
 }
 
 /// One action per environment, computed in parallel.
@@ -146,6 +205,25 @@ mod tests {
         r[3] = 0.2;
         r[10] = 4.0;
         assert_eq!(Obs::from_row(&r).unwrap().obj_id, 4);
+    }
+
+    #[test]
+    fn stall_needs_no_progress_near_the_grasp() {
+        let mut s = Stall::default();
+        assert!(!(0..20).any(|k| s.stalled(0.05 - 0.002 * k as f64)), "steady progress is no stall");
+        let mut s = Stall::default();
+        assert!((0..10).any(|_| s.stalled(0.012)));
+        let mut s = Stall::default();
+        assert!(!(0..10).any(|_| s.stalled(0.05)), "far from the grasp is no stall");
+    }
+
+    #[test]
+    fn jaw_target_picks_the_equivalent_yaw_inside_the_range() {
+        assert!((jaw_target(0.0, 0.3) - 0.3).abs() < 1e-12);
+        assert!((jaw_target(0.0, 0.3 + std::f64::consts::PI) - 0.3).abs() < 1e-9);
+        // near the range's end the other equivalent yaw is taken
+        let t = jaw_target(2.4, 2.8);
+        assert!((t - (2.8 - std::f64::consts::PI)).abs() < 1e-9, "{t}");
     }
 
     #[test]

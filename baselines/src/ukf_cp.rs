@@ -70,12 +70,13 @@ pub struct UkfCp {
     integral: [f64; 3],
     last_err: Option<[f64; 3]>,
     yaw_cmd: Option<f64>,
+    stall: crate::Stall,
 }
 
 impl UkfCp {
     pub fn new(cfg: UkfCpConfig, limits: Limits, grasps: Vec<GraspSpec>) -> Self {
         let ukf = Ukf::new(cfg.ukf.clone());
-        UkfCp { cfg, limits, grasps, ukf, phase: Phase::Track, timer: 0, integral: [0.0; 3], last_err: None, yaw_cmd: None }
+        UkfCp { cfg, limits, grasps, ukf, phase: Phase::Track, timer: 0, integral: [0.0; 3], last_err: None, yaw_cmd: None, stall: crate::Stall::default() }
     }
 
     pub fn phase(&self) -> Phase {
@@ -89,10 +90,20 @@ impl UkfCp {
         self.integral = [0.0; 3];
         self.last_err = None;
         self.yaw_cmd = None;
+        self.stall = crate::Stall::default();
     }
 }
 
 impl Controller for UkfCp {
+    fn phase_name(&self) -> &'static str {
+        match self.phase {
+            Phase::Track => "track",
+            Phase::Descend => "descend",
+            Phase::Close => "close",
+            Phase::Lift => "lift",
+        }
+    }
+
     fn act(&mut self, o: &Obs) -> Action {
         let dt = self.limits.control_dt;
         if o.step == 0 {
@@ -119,7 +130,7 @@ impl Controller for UkfCp {
         ];
         let tcp_yaw = *self.yaw_cmd.get_or_insert(o.tcp_yaw);
         // the jaw is symmetric under a half turn: aim for the nearer of the two equivalent yaws
-        let yaw_t = tcp_yaw + wrap(2.0 * (p.yaw + grasp.yaw - tcp_yaw)) / 2.0;
+        let yaw_t = crate::jaw_target(tcp_yaw, p.yaw + grasp.yaw);
         let target = match self.phase {
             Phase::Track => [gp[0], gp[1], gp[2] + self.cfg.hover],
             Phase::Descend | Phase::Close => gp,
@@ -141,7 +152,7 @@ impl Controller for UkfCp {
             {
                 Phase::Descend
             }
-            Phase::Descend if norm(&err) < self.cfg.grasp_tol => Phase::Close,
+            Phase::Descend if norm(&err) < self.cfg.grasp_tol || self.stall.stalled(norm(&err)) => Phase::Close,
             Phase::Close if self.timer >= self.cfg.close_steps => Phase::Lift,
             ph => ph,
         };
@@ -160,7 +171,7 @@ impl Controller for UkfCp {
             v[k] = ff[k] + self.cfg.kp * err[k] + self.cfg.ki * self.integral[k] + self.cfg.kd * de[k];
         }
         let w = (self.cfg.k_yaw * yaw_err + p.yaw_rate).clamp(-self.limits.robot_yaw_rate, self.limits.robot_yaw_rate);
-        self.yaw_cmd = Some(tcp_yaw + w * dt);
+        self.yaw_cmd = Some((tcp_yaw + w * dt).clamp(-crate::JAW_YAW_LIMIT, crate::JAW_YAW_LIMIT));
         let open = matches!(self.phase, Phase::Track | Phase::Descend);
         self.limits.action(v, w, o.obj_yaw, open)
     }
@@ -182,7 +193,7 @@ mod tests {
         for k in 0..300u32 {
             let t = k as f64 * 0.05;
             let obj = [0.35 + 0.03 * t, -0.2 + 0.02 * t, 0.06];
-            let o = Obs { step: k, tcp, tcp_yaw: yaw, jaw: 0.08, obj_pos: obj, obj_yaw: 0.3 + 0.1 * t, obj_id: 0, obj_z0: 0.06 };
+            let o = Obs { step: k, tcp, tcp_yaw: yaw, jaw: 0.08, obj_pos: obj, obj_yaw: 0.3 + 0.1 * t, obj_id: 0, obj_z0: 0.06, q: [0.0; 7] };
             let a = c.act(&o);
             let (cy, sy) = (o.obj_yaw.cos(), o.obj_yaw.sin());
             let v = [cy * a[0] - sy * a[1], sy * a[0] + cy * a[1], a[2]];

@@ -2,6 +2,7 @@
 //! the device. Every call carries plain numbers and lists across, once per step.
 
 use anyhow::{anyhow, Result};
+use baselines::grasp_db::Shape;
 use baselines::{GraspSpec, Limits, Obs, OBS_DIM};
 use pyo3::prelude::*;
 use serde::Deserialize;
@@ -18,6 +19,8 @@ pub struct BackendInfo {
     pub max_steps: u32,
     pub limits: Limits,
     pub grasps: Vec<GraspSpec>,
+    /// Each object's collision primitives (for the grasp database).
+    pub shapes: Vec<Vec<Shape>>,
 }
 
 /// One environment step's outcome for the batch.

@@ -7,8 +7,13 @@
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use std::sync::Arc;
+
+use baselines::dgrma::{Dgrma, DgrmaConfig, Planning};
+use baselines::grasp_db::{GraspDatabase, Shape};
+use baselines::reachability::{Grid, ReachabilityMap};
 use baselines::ukf_cp::{UkfCp, UkfCpConfig};
-use baselines::{act_batch, Controller};
+use baselines::{act_batch, write_atomic, Controller, GraspSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::backend::PyBackend;
@@ -18,6 +23,7 @@ use crate::backend::PyBackend;
 #[serde(deny_unknown_fields, default)]
 pub struct BaselinesConfig {
     pub ukf_cp: UkfCpConfig,
+    pub dgrma: DgrmaConfig,
 }
 
 impl BaselinesConfig {
@@ -35,6 +41,8 @@ pub struct Episodes {
     pub length: Vec<u32>,
     pub fell: Vec<bool>,
     pub collided: Vec<bool>,
+    /// The controller's phase when the episode ended (where failures got stuck).
+    pub final_phase: Vec<&'static str>,
 }
 
 /// Success rate and average episode length (a failure counts the episode limit), SPEC §6.
@@ -65,10 +73,11 @@ pub fn run<C: Controller>(
     }
     let pats = vec![motion.pattern; n];
     let mut obs = b.reset(seed, objects, &pats, &vec![motion.lo; n], &vec![motion.hi; n])?;
-    let mut ep = Episodes { object: objects.to_vec(), success: vec![false; n], length: vec![b.info.max_steps; n], fell: vec![false; n], collided: vec![false; n] };
+    let mut ep = Episodes { object: objects.to_vec(), success: vec![false; n], length: vec![b.info.max_steps; n], fell: vec![false; n], collided: vec![false; n], final_phase: vec![""; n] };
     let mut finished = vec![false; n];
     for _ in 0..b.info.max_steps {
         let actions = act_batch(&mut ctrls, &obs);
+        let phases: Vec<&'static str> = ctrls.iter().map(|c| c.phase_name()).collect();
         let r = b.step(&actions)?;
         for (i, fin) in finished.iter_mut().enumerate() {
             if *fin {
@@ -80,6 +89,7 @@ pub fn run<C: Controller>(
                 ep.success[i] = r.success[i];
                 ep.length[i] = r.length[i];
                 ep.fell[i] = r.fell[i];
+                ep.final_phase[i] = phases[i];
             }
         }
         obs = r.obs;
@@ -87,11 +97,61 @@ pub fn run<C: Controller>(
             break;
         }
     }
+    for (i, fin) in finished.iter().enumerate() {
+        if !fin {
+            ep.final_phase[i] = ctrls[i].phase_name();
+        }
+    }
     Ok(ep)
 }
 
 pub fn ukf_cp_controllers(b: &PyBackend<'_>, cfg: &BaselinesConfig, n: usize) -> Vec<UkfCp> {
     (0..n).map(|_| UkfCp::new(cfg.ukf_cp.clone(), b.info.limits, b.info.grasps.clone())).collect()
+}
+
+/// The grasp database as cached: with the inputs it was built from, so a changed object or
+/// back-off rebuilds it.
+#[derive(Deserialize, Serialize, PartialEq)]
+struct CachedGrasps {
+    shapes: Vec<Vec<Shape>>,
+    predefined: Vec<GraspSpec>,
+    db: GraspDatabase,
+}
+
+/// Grasp database and reachability map, loaded from `cache` or computed once and cached there.
+pub fn planning(b: &PyBackend<'_>, cfg: &DgrmaConfig, cache: &Path) -> Result<Arc<Planning>> {
+    let gpath = cache.join("grasp_db.json");
+    let fresh = || CachedGrasps {
+        shapes: b.info.shapes.clone(),
+        predefined: b.info.grasps.clone(),
+        db: GraspDatabase::build(&b.info.shapes, &b.info.grasps, cfg.backoff),
+    };
+    let cached: Option<CachedGrasps> =
+        std::fs::read_to_string(&gpath).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let grasps = match cached {
+        Some(c)
+            if c.db.version == baselines::grasp_db::VERSION
+                && c.shapes == b.info.shapes
+                && c.predefined == b.info.grasps
+                && c.db.backoff == cfg.backoff =>
+        {
+            c.db
+        }
+        _ => {
+            let c = fresh();
+            write_atomic(&gpath, serde_json::to_string_pretty(&c)?.as_bytes())
+                .with_context(|| format!("writing {}", gpath.display()))?;
+            c.db
+        }
+    };
+    let l = b.info.limits;
+    let grid = Grid { low: l.area_low, high: l.area_high, ..Grid::default() };
+    let reach = ReachabilityMap::cached(&cache.join("reachability.json"), grid)?;
+    Ok(Arc::new(Planning { grasps, reach }))
+}
+
+pub fn dgrma_controllers(b: &PyBackend<'_>, cfg: &BaselinesConfig, plan: &Arc<Planning>, n: usize) -> Vec<Dgrma> {
+    (0..n).map(|_| Dgrma::new(cfg.dgrma.clone(), b.info.limits, Arc::clone(plan))).collect()
 }
 
 #[cfg(test)]

@@ -39,6 +39,9 @@ pub enum Command {
 pub enum Method {
     /// Unscented Kalman filter prediction + PID tracking and a top-down grasp.
     UkfCp,
+    /// Dynamic Grasping with Reachability and Motion Awareness (grasp database, reachability
+    /// map, motion-aware selection, Clarabel motion generation).
+    Dgrma,
 }
 
 #[derive(Args, Debug)]
@@ -63,6 +66,9 @@ pub struct BaselineArgs {
     pub config: Option<std::path::PathBuf>,
     #[arg(long, value_enum, default_value = "auto")]
     pub backend: Backend,
+    /// Folder of cached planning data (grasp database, reachability map).
+    #[arg(long, default_value = "runs/cache")]
+    pub cache: std::path::PathBuf,
     #[arg(long)]
     pub json: bool,
 }
@@ -71,6 +77,18 @@ pub struct BaselineArgs {
 pub enum BenchCommand {
     /// Full environment step: IK, physics, observations, rewards, auto-reset.
     Env(BenchEnvArgs),
+    /// Classical controllers' time per environment-step (and Clarabel's solve time).
+    Baselines(BenchBaselinesArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchBaselinesArgs {
+    #[arg(long, value_delimiter = ',', default_value = "1,64,1024")]
+    pub batch: Vec<usize>,
+    #[arg(long, default_value_t = 200)]
+    pub steps: usize,
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Subcommand, Debug)]
@@ -257,6 +275,7 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
             seed: 0,
             config: None,
             backend: Backend::Auto,
+            cache: "runs/cache".into(),
             json: false,
         })?;
     }
@@ -291,7 +310,7 @@ pub fn parse_speed(s: &str) -> Result<(f64, f64)> {
 
 fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
     use crate::backend::PyBackend;
-    use crate::baseline::{run, sr_ael, ukf_cp_controllers, BaselinesConfig, Motion};
+    use crate::baseline::{dgrma_controllers, planning, run, sr_ael, ukf_cp_controllers, BaselinesConfig, Motion};
 
     if a.episodes == 0 {
         bail!("--episodes must be positive");
@@ -315,10 +334,14 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
     };
     let slots: Vec<usize> = objs.iter().flat_map(|&o| std::iter::repeat_n(o, a.episodes)).collect();
     let t0 = std::time::Instant::now();
-    let ctrls = match a.method {
-        Method::UkfCp => ukf_cp_controllers(&b, &cfg, slots.len()),
+    let motion = Motion { pattern, lo, hi };
+    let ep = match a.method {
+        Method::UkfCp => run(&b, ukf_cp_controllers(&b, &cfg, slots.len()), &slots, &motion, a.seed)?,
+        Method::Dgrma => {
+            let plan = planning(&b, &cfg.dgrma, &a.cache)?;
+            run(&b, dgrma_controllers(&b, &cfg, &plan, slots.len()), &slots, &motion, a.seed)?
+        }
     };
-    let ep = run(&b, ctrls, &slots, &Motion { pattern, lo, hi }, a.seed)?;
     let max = b.info.max_steps;
     let mut rows = Vec::new();
     for &o in &objs {
@@ -327,7 +350,12 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
         let l: Vec<u32> = idx.iter().map(|&i| ep.length[i]).collect();
         let (sr, ael) = sr_ael(&s, &l, max);
         let fell = idx.iter().filter(|&&i| ep.fell[i]).count();
-        rows.push(json!({"object": b.info.objects[o], "episodes": idx.len(), "sr": sr, "ael": ael, "fell": fell}));
+        let mut stuck = std::collections::BTreeMap::<&str, usize>::new();
+        for &i in idx.iter().filter(|&&i| !ep.success[i]) {
+            *stuck.entry(ep.final_phase[i]).or_default() += 1;
+        }
+        rows.push(json!({"object": b.info.objects[o], "episodes": idx.len(), "sr": sr, "ael": ael, "fell": fell,
+                         "failed_in_phase": stuck}));
     }
     let (sr, ael) = sr_ael(&ep.success, &ep.length, max);
     let summary = json!({"method": format!("{:?}", a.method), "pattern": a.pattern, "speed_ratio": [lo, hi],
@@ -352,6 +380,23 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
         Command::Baseline(a) => baseline_cmd(py, &a),
         Command::EnvCheck(a) => env_check(py, &a),
         Command::Bench { what: BenchCommand::Env(a) } => bench_env(py, &a),
+        Command::Bench { what: BenchCommand::Baselines(a) } => {
+            if a.batch.is_empty() || a.batch.contains(&0) || a.steps == 0 {
+                bail!("--batch needs positive batch sizes and --steps must be positive");
+            }
+            let rows = py.detach(|| crate::bench::run(&a.batch, a.steps));
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&rows)?);
+            } else {
+                println!("{:<8} {:>6} {:>8} {:>14} {:>12} {:>16}", "method", "batch", "threads", "median us/env", "p99 us/env", "clarabel med us");
+                for r in &rows {
+                    let c = r.clarabel_median_us.map(|x| format!("{x:.1}")).unwrap_or_else(|| "-".into());
+                    println!("{:<8} {:>6} {:>8} {:>14.1} {:>12.1} {:>16}", r.method, r.batch, r.threads,
+                             r.median_us_per_env_step, r.p99_us_per_env_step, c);
+                }
+            }
+            Ok(0)
+        }
         Command::Figure { what: FigureCommand::Patterns(a) } => figure_patterns(py, &a),
         Command::Demo(a) => demo(py, &a),
     }

@@ -6,6 +6,7 @@
 
 pub mod backend;
 pub mod baseline;
+pub mod bench;
 pub mod bridge;
 pub mod cli;
 pub mod report;
