@@ -19,8 +19,7 @@ use std::time::Instant;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT, SolverStatus,
-    SupportedConeT,
+    DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SecondOrderConeT, SolverStatus, SupportedConeT,
 };
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
@@ -92,8 +91,8 @@ pub fn solve_step(pr: &StepProblem) -> Result<[f64; 3], PlanError> {
         .max_iter(60)
         .build()
         .map_err(|e| PlanError::Setup(format!("{e:?}")))?;
-    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings)
-        .map_err(|e| PlanError::Setup(format!("{e:?}")))?;
+    let mut solver =
+        DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| PlanError::Setup(format!("{e:?}")))?;
     solver.solve();
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
@@ -330,7 +329,8 @@ impl Controller for Dgrma {
             Some(i) => world(o, now.yaw, [now.x, now.y, 0.0], cands[i].pregrasp),
             None => o.obj_pos,
         };
-        let dist = ((o.tcp[0] - ref_pt[0]).powi(2) + (o.tcp[1] - ref_pt[1]).powi(2) + (o.tcp[2] - ref_pt[2]).powi(2)).sqrt();
+        let dist =
+            ((o.tcp[0] - ref_pt[0]).powi(2) + (o.tcp[1] - ref_pt[1]).powi(2) + (o.tcp[2] - ref_pt[2]).powi(2)).sqrt();
         let tau = if self.phase == Phase::Track { horizon(dist) } else { 2.0 * dt };
         let pr = self.ukf.predict_ahead(tau);
         if self.phase == Phase::Track && (self.chosen.is_none() || self.since_select >= self.cfg.reselect_every) {

@@ -130,7 +130,9 @@ pub fn ik_top_down(q0: &[f64; 7], pos: &Vector3<f64>, yaw: f64, iters: usize) ->
         let (pose, j) = fk_jacobian(&q);
         let r = pose.rot;
         let e_rot = 0.5
-            * (r.column(0).cross(&r_des.column(0)) + r.column(1).cross(&r_des.column(1)) + r.column(2).cross(&r_des.column(2)));
+            * (r.column(0).cross(&r_des.column(0))
+                + r.column(1).cross(&r_des.column(1))
+                + r.column(2).cross(&r_des.column(2)));
         let e_pos = pos - pose.pos;
         pe = e_pos.norm();
         re = e_rot.norm();

@@ -124,7 +124,8 @@ impl Ukf {
             m += p * *w;
         }
         for k in [3usize, 5] {
-            let (s, c) = pts.iter().zip(&self.wm).fold((0.0, 0.0), |(s, c), (p, w)| (s + w * p[k].sin(), c + w * p[k].cos()));
+            let (s, c) =
+                pts.iter().zip(&self.wm).fold((0.0, 0.0), |(s, c), (p, w)| (s + w * p[k].sin(), c + w * p[k].cos()));
             m[k] = s.atan2(c);
         }
         m
@@ -170,7 +171,8 @@ impl Ukf {
         for (w, zi) in self.wm.iter().zip(&zs) {
             zm += zi * *w;
         }
-        let (s, c) = zs.iter().zip(&self.wm).fold((0.0, 0.0), |(s, c), (zi, w)| (s + w * zi[2].sin(), c + w * zi[2].cos()));
+        let (s, c) =
+            zs.iter().zip(&self.wm).fold((0.0, 0.0), |(s, c), (zi, w)| (s + w * zi[2].sin(), c + w * zi[2].cos()));
         zm[2] = s.atan2(c);
         let r = SMatrix::<f64, M, M>::from_diagonal(&Meas::new(
             self.cfg.meas_pos.powi(2),
@@ -216,14 +218,7 @@ impl Ukf {
                 s = propagate(&s, dt);
             }
         }
-        Prediction {
-            x: s[0],
-            y: s[1],
-            yaw: s[5],
-            vx: s[2] * s[3].cos(),
-            vy: s[2] * s[3].sin(),
-            yaw_rate: s[6],
-        }
+        Prediction { x: s[0], y: s[1], yaw: s[5], vx: s[2] * s[3].cos(), vy: s[2] * s[3].sin(), yaw_rate: s[6] }
     }
 }
 
@@ -270,7 +265,11 @@ mod tests {
         let t_now = (steps - 1) as f64 * dt;
         let p = f.predict_ahead(1.0);
         let (x, y, _) = circle(t_now + 1.0);
-        assert!(((p.x - x).powi(2) + (p.y - y).powi(2)).sqrt() < 5e-3, "1 s prediction off by {}", ((p.x - x).powi(2) + (p.y - y).powi(2)).sqrt());
+        assert!(
+            ((p.x - x).powi(2) + (p.y - y).powi(2)).sqrt() < 5e-3,
+            "1 s prediction off by {}",
+            ((p.x - x).powi(2) + (p.y - y).powi(2)).sqrt()
+        );
     }
 
     #[test]

@@ -76,7 +76,18 @@ pub struct UkfCp {
 impl UkfCp {
     pub fn new(cfg: UkfCpConfig, limits: Limits, grasps: Vec<GraspSpec>) -> Self {
         let ukf = Ukf::new(cfg.ukf.clone());
-        UkfCp { cfg, limits, grasps, ukf, phase: Phase::Track, timer: 0, integral: [0.0; 3], last_err: None, yaw_cmd: None, stall: crate::Stall::default() }
+        UkfCp {
+            cfg,
+            limits,
+            grasps,
+            ukf,
+            phase: Phase::Track,
+            timer: 0,
+            integral: [0.0; 3],
+            last_err: None,
+            yaw_cmd: None,
+            stall: crate::Stall::default(),
+        }
     }
 
     pub fn phase(&self) -> Phase {
@@ -136,11 +147,7 @@ impl Controller for UkfCp {
             Phase::Descend | Phase::Close => gp,
             Phase::Lift => [gp[0], gp[1], gp[2].max(o.obj_z0 + grasp.pos[2]) + self.cfg.lift],
         };
-        let target = [
-            target[0],
-            target[1],
-            target[2].max(self.limits.area_low[2]),
-        ];
+        let target = [target[0], target[1], target[2].max(self.limits.area_low[2])];
         let err = [target[0] - o.tcp[0], target[1] - o.tcp[1], target[2] - o.tcp[2]];
         let norm = |e: &[f64; 3]| (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
         let yaw_err = wrap(yaw_t - tcp_yaw);
@@ -193,7 +200,17 @@ mod tests {
         for k in 0..300u32 {
             let t = k as f64 * 0.05;
             let obj = [0.35 + 0.03 * t, -0.2 + 0.02 * t, 0.06];
-            let o = Obs { step: k, tcp, tcp_yaw: yaw, jaw: 0.08, obj_pos: obj, obj_yaw: 0.3 + 0.1 * t, obj_id: 0, obj_z0: 0.06, q: [0.0; 7] };
+            let o = Obs {
+                step: k,
+                tcp,
+                tcp_yaw: yaw,
+                jaw: 0.08,
+                obj_pos: obj,
+                obj_yaw: 0.3 + 0.1 * t,
+                obj_id: 0,
+                obj_z0: 0.06,
+                q: [0.0; 7],
+            };
             let a = c.act(&o);
             let (cy, sy) = (o.obj_yaw.cos(), o.obj_yaw.sin());
             let v = [cy * a[0] - sy * a[1], sy * a[0] + cy * a[1], a[2]];

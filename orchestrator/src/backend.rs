@@ -40,10 +40,7 @@ pub struct PyBackend<'py> {
 }
 
 fn parse_rows(rows: Vec<Vec<f64>>) -> Result<Vec<Obs>> {
-    rows.iter()
-        .enumerate()
-        .map(|(i, r)| Obs::from_row(r).map_err(|e| anyhow!("environment {i}: {e}")))
-        .collect()
+    rows.iter().enumerate().map(|(i, r)| Obs::from_row(r).map_err(|e| anyhow!("environment {i}: {e}"))).collect()
 }
 
 impl<'py> PyBackend<'py> {
@@ -55,21 +52,26 @@ impl<'py> PyBackend<'py> {
             .and_then(|m| m.getattr("Backend"))
             .and_then(|c| c.call1((config_json,)))
             .map_err(|e| py_error(py, e, what))?;
-        let text: String = obj.call_method0("info").and_then(|x| x.extract()).map_err(|e| py_error(py, e, "Backend.info"))?;
+        let text: String =
+            obj.call_method0("info").and_then(|x| x.extract()).map_err(|e| py_error(py, e, "Backend.info"))?;
         let info: BackendInfo = serde_json::from_str(&text)?;
         Ok(PyBackend { py, obj, info })
     }
 
     pub fn object_id(&self, name: &str) -> Result<usize> {
-        self.info.objects.iter().position(|o| o == name).ok_or_else(|| {
-            anyhow!("unknown object {name:?}; choose from {} or all", self.info.objects.join(", "))
-        })
+        self.info
+            .objects
+            .iter()
+            .position(|o| o == name)
+            .ok_or_else(|| anyhow!("unknown object {name:?}; choose from {} or all", self.info.objects.join(", ")))
     }
 
     pub fn pattern_id(&self, name: &str) -> Result<usize> {
-        self.info.patterns.iter().position(|p| p == name).ok_or_else(|| {
-            anyhow!("unknown pattern {name:?}; choose still or from {}", self.info.patterns.join(", "))
-        })
+        self.info
+            .patterns
+            .iter()
+            .position(|p| p == name)
+            .ok_or_else(|| anyhow!("unknown pattern {name:?}; choose still or from {}", self.info.patterns.join(", ")))
     }
 
     pub fn reset(&self, seed: u64, objects: &[usize], patterns: &[usize], lo: &[f64], hi: &[f64]) -> Result<Vec<Obs>> {

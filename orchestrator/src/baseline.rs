@@ -73,7 +73,14 @@ pub fn run<C: Controller>(
     }
     let pats = vec![motion.pattern; n];
     let mut obs = b.reset(seed, objects, &pats, &vec![motion.lo; n], &vec![motion.hi; n])?;
-    let mut ep = Episodes { object: objects.to_vec(), success: vec![false; n], length: vec![b.info.max_steps; n], fell: vec![false; n], collided: vec![false; n], final_phase: vec![""; n] };
+    let mut ep = Episodes {
+        object: objects.to_vec(),
+        success: vec![false; n],
+        length: vec![b.info.max_steps; n],
+        fell: vec![false; n],
+        collided: vec![false; n],
+        final_phase: vec![""; n],
+    };
     let mut finished = vec![false; n];
     for _ in 0..b.info.max_steps {
         let actions = act_batch(&mut ctrls, &obs);
@@ -126,8 +133,7 @@ pub fn planning(b: &PyBackend<'_>, cfg: &DgrmaConfig, cache: &Path) -> Result<Ar
         predefined: b.info.grasps.clone(),
         db: GraspDatabase::build(&b.info.shapes, &b.info.grasps, cfg.backoff),
     };
-    let cached: Option<CachedGrasps> =
-        std::fs::read_to_string(&gpath).ok().and_then(|t| serde_json::from_str(&t).ok());
+    let cached: Option<CachedGrasps> = std::fs::read_to_string(&gpath).ok().and_then(|t| serde_json::from_str(&t).ok());
     let grasps = match cached {
         Some(c)
             if c.db.version == baselines::grasp_db::VERSION

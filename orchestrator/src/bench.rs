@@ -60,8 +60,8 @@ fn obs(s: &Sim, k: u32, dt: f64) -> Obs {
 fn integrate(s: &mut Sim, a: &Action, o: &Obs, l: &Limits) {
     let (c, sn) = (o.obj_yaw.cos(), o.obj_yaw.sin());
     let v = [c * a[0] - sn * a[1], sn * a[0] + c * a[1], a[2]];
-    for i in 0..3 {
-        s.tcp[i] = (s.tcp[i] + v[i] * l.robot_speed * l.control_dt).clamp(l.area_low[i], l.area_high[i]);
+    for (i, (p, vi)) in s.tcp.iter_mut().zip(v).enumerate() {
+        *p = (*p + vi * l.robot_speed * l.control_dt).clamp(l.area_low[i], l.area_high[i]);
     }
     s.yaw += a[3] * l.robot_yaw_rate * l.control_dt;
 }
@@ -72,7 +72,12 @@ fn time_batch<C: Controller>(mut ctrls: Vec<C>, steps: usize, l: &Limits) -> (Ve
         .map(|i| {
             let h = i as f64 * 0.7;
             let sp = 0.03 + 0.04 * ((i * 37) % 100) as f64 / 100.0;
-            Sim { tcp: [0.4, 0.0, 0.25], yaw: 0.0, start: [0.4 - 0.1 * h.cos(), -0.1 * h.sin()], vel: [sp * h.cos() * 0.3, sp * h.sin()] }
+            Sim {
+                tcp: [0.4, 0.0, 0.25],
+                yaw: 0.0,
+                start: [0.4 - 0.1 * h.cos(), -0.1 * h.sin()],
+                vel: [sp * h.cos() * 0.3, sp * h.sin()],
+            }
         })
         .collect();
     let mut per = Vec::with_capacity(steps);
@@ -102,18 +107,28 @@ pub fn run(batches: &[usize], steps: usize) -> Vec<BaselineBench> {
         let ukf: Vec<UkfCp> = (0..n).map(|_| UkfCp::new(UkfCpConfig::default(), l, grasps.clone())).collect();
         let (mut per, _) = time_batch(ukf, steps, &l);
         out.push(BaselineBench {
-            method: "ukf_cp".into(), batch: n, threads, steps,
-            median_us_per_env_step: percentile(&mut per, 0.5), p99_us_per_env_step: percentile(&mut per, 0.99),
-            clarabel_median_us: None, clarabel_p99_us: None,
+            method: "ukf_cp".into(),
+            batch: n,
+            threads,
+            steps,
+            median_us_per_env_step: percentile(&mut per, 0.5),
+            p99_us_per_env_step: percentile(&mut per, 0.99),
+            clarabel_median_us: None,
+            clarabel_p99_us: None,
         });
         let dg: Vec<Dgrma> = (0..n).map(|_| Dgrma::new(DgrmaConfig::default(), l, Arc::clone(&plan))).collect();
         let (mut per, ctrls) = time_batch(dg, steps, &l);
         // each controller's mean solve time over its run
         let mut solves: Vec<f64> = ctrls.iter().map(|c| c.solve_s_total * 1e6 / c.solves.max(1) as f64).collect();
         out.push(BaselineBench {
-            method: "dgrma".into(), batch: n, threads, steps,
-            median_us_per_env_step: percentile(&mut per, 0.5), p99_us_per_env_step: percentile(&mut per, 0.99),
-            clarabel_median_us: Some(percentile(&mut solves, 0.5)), clarabel_p99_us: Some(percentile(&mut solves, 0.99)),
+            method: "dgrma".into(),
+            batch: n,
+            threads,
+            steps,
+            median_us_per_env_step: percentile(&mut per, 0.5),
+            p99_us_per_env_step: percentile(&mut per, 0.99),
+            clarabel_median_us: Some(percentile(&mut solves, 0.5)),
+            clarabel_p99_us: Some(percentile(&mut solves, 0.99)),
         });
     }
     out

@@ -24,13 +24,9 @@ pub fn call<T: DeserializeOwned>(py: Python<'_>, name: &str, kwargs: Map<String,
     let module = py.import("jax_env.commands").map_err(|e| py_error(py, e, "importing jax_env.commands"))?;
     let kw = PyDict::new(py);
     for (k, v) in &kwargs {
-        kw.set_item(k, to_py(py, v).map_err(|e| py_error(py, e, &what))?)
-            .map_err(|e| py_error(py, e, &what))?;
+        kw.set_item(k, to_py(py, v).map_err(|e| py_error(py, e, &what))?).map_err(|e| py_error(py, e, &what))?;
     }
-    let out = module
-        .getattr(name)
-        .and_then(|f| f.call((), Some(&kw)))
-        .map_err(|e| py_error(py, e, &what))?;
+    let out = module.getattr(name).and_then(|f| f.call((), Some(&kw))).map_err(|e| py_error(py, e, &what))?;
     let text: String = out.extract().map_err(|e| py_error(py, e, &what))?;
     serde_json::from_str(&text).map_err(|e| anyhow!("{what} returned malformed JSON: {e}"))
 }

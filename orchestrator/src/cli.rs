@@ -244,11 +244,8 @@ fn figure_patterns(py: Python<'_>, a: &PatternsArgs) -> Result<i32> {
     if a.episodes == 0 {
         bail!("--episodes must be positive");
     }
-    let out: Value = bridge::call(
-        py,
-        "figure_patterns",
-        kwargs(json!({"out": a.out, "episodes": a.episodes, "seed": a.seed})),
-    )?;
+    let out: Value =
+        bridge::call(py, "figure_patterns", kwargs(json!({"out": a.out, "episodes": a.episodes, "seed": a.seed})))?;
     println!("wrote {}", out["out"].as_str().unwrap_or(&a.out));
     Ok(0)
 }
@@ -264,20 +261,25 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         json: false,
     };
     let code = env_check(py, &check)?;
-    for (pattern, ratio) in [("line", "0.2"), ("arc", "0.1:0.3")] {
-        println!("== UKF+CP baseline, {pattern} ==");
-        baseline_cmd(py, &BaselineArgs {
-            method: Method::UkfCp,
-            pattern: pattern.into(),
-            speed_ratio: ratio.into(),
-            object: "all".into(),
-            episodes: 3,
-            seed: 0,
-            config: None,
-            backend: Backend::Auto,
-            cache: "runs/cache".into(),
-            json: false,
-        })?;
+    for (method, pattern, ratio) in
+        [(Method::UkfCp, "line", "0.2"), (Method::UkfCp, "arc", "0.1:0.3"), (Method::Dgrma, "arc", "0.1:0.3")]
+    {
+        println!("== {method:?} baseline, {pattern} ==");
+        baseline_cmd(
+            py,
+            &BaselineArgs {
+                method,
+                pattern: pattern.into(),
+                speed_ratio: ratio.into(),
+                object: "all".into(),
+                episodes: 3,
+                seed: 0,
+                config: None,
+                backend: Backend::Auto,
+                cache: "runs/cache".into(),
+                json: false,
+            },
+        )?;
     }
     println!("== motion patterns ==");
     figure_patterns(py, &PatternsArgs { out: format!("{}/patterns.png", a.out), episodes: 6, seed: 0 })?;
@@ -367,8 +369,14 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
         println!("{:?} on {} at speed ratio {lo}..{hi} ({} backend)", a.method, a.pattern, b.info.backend);
         println!("{:<18} {:>8} {:>6} {:>7} {:>5}", "object", "episodes", "SR", "AEL", "fell");
         for r in &rows {
-            println!("{:<18} {:>8} {:>6.2} {:>7.1} {:>5}", r["object"].as_str().unwrap_or("?"), r["episodes"].as_u64().unwrap_or(0),
-                     r["sr"].as_f64().unwrap_or(0.0), r["ael"].as_f64().unwrap_or(0.0), r["fell"].as_u64().unwrap_or(0));
+            println!(
+                "{:<18} {:>8} {:>6.2} {:>7.1} {:>5}",
+                r["object"].as_str().unwrap_or("?"),
+                r["episodes"].as_u64().unwrap_or(0),
+                r["sr"].as_f64().unwrap_or(0.0),
+                r["ael"].as_f64().unwrap_or(0.0),
+                r["fell"].as_u64().unwrap_or(0)
+            );
         }
         println!("{:<18} {:>8} {:>6.2} {:>7.1}", "all", slots.len(), sr, ael);
     }
@@ -388,11 +396,16 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&rows)?);
             } else {
-                println!("{:<8} {:>6} {:>8} {:>14} {:>12} {:>16}", "method", "batch", "threads", "median us/env", "p99 us/env", "clarabel med us");
+                println!(
+                    "{:<8} {:>6} {:>8} {:>14} {:>12} {:>16}",
+                    "method", "batch", "threads", "median us/env", "p99 us/env", "clarabel med us"
+                );
                 for r in &rows {
                     let c = r.clarabel_median_us.map(|x| format!("{x:.1}")).unwrap_or_else(|| "-".into());
-                    println!("{:<8} {:>6} {:>8} {:>14.1} {:>12.1} {:>16}", r.method, r.batch, r.threads,
-                             r.median_us_per_env_step, r.p99_us_per_env_step, c);
+                    println!(
+                        "{:<8} {:>6} {:>8} {:>14.1} {:>12.1} {:>16}",
+                        r.method, r.batch, r.threads, r.median_us_per_env_step, r.p99_us_per_env_step, c
+                    );
                 }
             }
             Ok(0)

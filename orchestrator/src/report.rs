@@ -71,8 +71,22 @@ mod tests {
     #[test]
     fn oracle_table_counts_failures() {
         let rows = vec![
-            OracleRow { object: "sugar_box".into(), pattern: "still".into(), speed_ratio: 0.0, success: true, steps: 50, fell: false },
-            OracleRow { object: "power_drill".into(), pattern: "line".into(), speed_ratio: 0.2, success: false, steps: 300, fell: true },
+            OracleRow {
+                object: "sugar_box".into(),
+                pattern: "still".into(),
+                speed_ratio: 0.0,
+                success: true,
+                steps: 50,
+                fell: false,
+            },
+            OracleRow {
+                object: "power_drill".into(),
+                pattern: "line".into(),
+                speed_ratio: 0.2,
+                success: false,
+                steps: 300,
+                fell: true,
+            },
         ];
         let t = oracle_table(&rows);
         assert!(t.contains("1/2 oracle grasps succeeded"));
