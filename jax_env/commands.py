@@ -136,3 +136,9 @@ def figure_patterns(out: str = "docs/patterns.png", episodes: int = 6, seed: int
 
     path = patterns_figure(out, episodes=episodes, seed=seed)
     return json.dumps({"out": str(path)})
+
+
+def train_predictor(out: str = "baselines/models", steps: int = 3000, seed: int = 0) -> str:
+    from . import predictor
+
+    return json.dumps(predictor.train(out, steps=steps, seed=seed))

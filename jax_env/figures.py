@@ -71,5 +71,6 @@ def patterns_figure(out: str | os.PathLike, episodes: int = 6, seed: int = 0) ->
     os.close(fd)
     fig.savefig(tmp, dpi=110)
     plt.close(fig)
+    os.chmod(tmp, 0o644)  # mkstemp makes files private
     os.replace(tmp, out)
     return out

@@ -250,3 +250,24 @@ def _safe_unit(v: jax.Array) -> jax.Array:
 
 def _wrap(a: jax.Array) -> jax.Array:
     return jnp.mod(a + jnp.pi, 2 * jnp.pi) - jnp.pi
+
+
+def kinematic_rollout(cfg: EnvConfig, pattern: jax.Array, ratio: jax.Array, key: jax.Array,
+                      traj: Trajectories | None = None) -> tuple[jax.Array, jax.Array, MoverState]:
+    """One episode of a scripted mover integrated without physics (the plate follows exactly).
+
+    Returns the plate poses `[max_steps, 3]` (x, y, yaw) before each step, the normalised
+    actions `[max_steps, 3]`, and the initial mover state (its bounds). Used by the tests and
+    to make training data for DGRMA's motion predictor.
+    """
+    traj = traj if traj is not None else Trajectories.empty()
+    st, xy, yaw = init(key, pattern, ratio, cfg, traj, jnp.asarray(0))
+
+    def step(carry, t):
+        s, xy, yaw = carry
+        s, a = act(s, xy, yaw, t, cfg, traj)
+        nxt = (s, xy + a[:2] * s.v_max * cfg.control_dt, yaw + a[2] * s.yaw_max * cfg.control_dt)
+        return nxt, (jnp.concatenate([xy, yaw[None]]), a)
+
+    _, (poses, actions) = jax.lax.scan(step, (st, xy, yaw), jnp.arange(cfg.max_steps))
+    return poses, actions, st

@@ -28,9 +28,8 @@ def test_dgrma_grasps_from_still_and_slow_plates(pattern, ratio, tmp_path):
             "--episodes", "10", "--backend", "native", "--cache", str(tmp_path), "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    # measured 0.95 (still) and 0.97 (line); per object >= 0.8 (the issue asks 0.9: see docs)
-    assert out["sr"] >= 0.9
-    assert all(r["sr"] >= 0.8 for r in out["per_object"]), out["per_object"]
+    weak = {r["object"]: r["sr"] for r in out["per_object"] if r["sr"] < 0.9}
+    assert not weak, f"DGRMA below 9/10 on {pattern}: {weak}"
     assert (tmp_path / "grasp_db.json").is_file() and (tmp_path / "reachability.json").is_file()
 
 

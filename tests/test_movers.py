@@ -15,24 +15,14 @@ SCRIPTED = [p for p in PATTERNS if p != "trajectory"]
 
 
 def _kinematic_rollout(cfg: EnvConfig, pattern: str, seeds: int, test_rotation: bool, traj=None):
-    """Integrates the mover's own commands (no area clip) over an episode for many seeds."""
-    traj = traj or movers.Trajectories.empty()
-    pid = movers.PATTERN_ID[pattern]
+    """Many seeds of one pattern at speed ratios in (0, 1]: (xy, actions, v_max, yaw_max)."""
+    pid = jnp.asarray(movers.PATTERN_ID[pattern])
 
     def episode(key):
         k0, k1 = jax.random.split(key)
-        ratio = 1.0 - jax.random.uniform(k0)  # (0, 1]
-        st, xy, yaw = movers.init(k1, jnp.asarray(pid), ratio, cfg, traj, jnp.asarray(0))
-
-        def step(carry, t):
-            st, xy, yaw = carry
-            st, a = movers.act(st, xy, yaw, t, cfg, traj)
-            v = a[:2] * st.v_max
-            w = a[2] * st.yaw_max
-            return (st, xy + v * cfg.control_dt, yaw + w * cfg.control_dt), (xy, a, st.v_max, st.yaw_max)
-
-        _, out = jax.lax.scan(step, (st, xy, yaw), jnp.arange(cfg.max_steps))
-        return out
+        poses, a, st = movers.kinematic_rollout(cfg, pid, 1.0 - jax.random.uniform(k0), k1, traj)
+        n = poses.shape[0]
+        return poses[:, :2], a, jnp.full(n, st.v_max), jnp.full(n, st.yaw_max)
 
     return jax.jit(jax.vmap(episode))(jax.random.split(jax.random.key(11), seeds))
 

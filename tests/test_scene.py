@@ -86,3 +86,25 @@ def test_collision_masks_and_solver():
     # robot geoms never collide with each other (contype 4 vs conaffinity 1)
     robot = [g for g in range(m.ngeom) if m.geom_contype[g] == 4]
     assert robot and all(m.geom_conaffinity[g] & 4 == 0 for g in robot)
+
+
+def test_rust_fk_fixture_matches_mjx_kinematics():
+    """The Rust kinematics (tested against this fixture) agree with MJX's own positions."""
+    import jax
+    from mujoco import mjx
+
+    m = scene.load_model()
+    mx = mjx.put_model(m)
+    cases = json.loads(FIXTURE.read_text())
+    tcp = m.site("tcp").id
+
+    @jax.jit
+    def site(q):
+        d = mjx.make_data(mx).replace(qpos=jnp.zeros(m.nq).at[scene.Layout.arm_q].set(q))
+        d = mjx.kinematics(mx, d)
+        return d.site_xpos[tcp], d.site_xmat[tcp]
+
+    for c in cases[:6]:
+        p, R = site(jnp.asarray(c["q"], jnp.float32))
+        np.testing.assert_allclose(np.asarray(p), c["pos"], atol=2e-5)
+        np.testing.assert_allclose(np.asarray(R).reshape(3, 3), c["rot"], atol=2e-5)

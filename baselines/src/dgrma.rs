@@ -27,8 +27,9 @@ use thiserror::Error;
 
 use crate::grasp_db::{GraspDatabase, JAW_OPENING};
 use crate::kinematics::ik_top_down;
+use crate::lstm::Lstm;
 use crate::reachability::ReachabilityMap;
-use crate::ukf::{wrap, Ukf, UkfConfig};
+use crate::ukf::{wrap, Prediction, Ukf, UkfConfig};
 use crate::{Action, Controller, Limits, Obs};
 
 #[derive(Debug, Error, PartialEq)]
@@ -55,8 +56,12 @@ pub struct StepProblem {
     pub w_slack: f64,
 }
 
-/// Solves the step program; returns the displacement.
-pub fn solve_step(pr: &StepProblem) -> Result<[f64; 3], PlanError> {
+/// The step program's data: P, q, A, b and the cones (A and the cones depend only on whether
+/// the approach cone is on, so a solver built once per structure is re-solved with new q, b).
+/// `(P, q, A, b, cones)` of Clarabel's form: min ½xᵀPx + qᵀx s.t. Ax + s = b, s ∈ cones.
+type Program = (CscMatrix<f64>, Vec<f64>, CscMatrix<f64>, Vec<f64>, Vec<SupportedConeT<f64>>);
+
+fn program(pr: &StepProblem) -> Program {
     let a = pr.w_track + pr.w_smooth;
     let p_mat = CscMatrix::from(&[[a, 0., 0., 0.], [0., a, 0., 0.], [0., 0., a, 0.], [0., 0., 0., 0.]]);
     let mut q: Vec<f64> = (0..3).map(|k| pr.w_track * (pr.p[k] - pr.goal[k]) - pr.w_smooth * pr.d_prev[k]).collect();
@@ -85,15 +90,10 @@ pub fn solve_step(pr: &StepProblem) -> Result<[f64; 3], PlanError> {
         b.extend([(pr.p[2] - pr.goal[2]) / k, pr.p[0] - pr.goal[0], pr.p[1] - pr.goal[1]]);
         cones.push(SecondOrderConeT(3));
     }
-    let a_mat = CscMatrix::from(&rows[..]);
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .max_iter(60)
-        .build()
-        .map_err(|e| PlanError::Setup(format!("{e:?}")))?;
-    let mut solver =
-        DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| PlanError::Setup(format!("{e:?}")))?;
-    solver.solve();
+    (p_mat, q, CscMatrix::from(&rows[..]), b, cones)
+}
+
+fn solution(solver: &DefaultSolver<f64>) -> Result<[f64; 3], PlanError> {
     match solver.solution.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {
             let x = &solver.solution.x;
@@ -103,9 +103,71 @@ pub fn solve_step(pr: &StepProblem) -> Result<[f64; 3], PlanError> {
     }
 }
 
+fn new_solver(pr: &StepProblem) -> Result<DefaultSolver<f64>, PlanError> {
+    let (p_mat, q, a_mat, b, cones) = program(pr);
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .max_iter(60)
+        .presolve_enable(false) // data updates need the problem as given
+        .build()
+        .map_err(|e| PlanError::Setup(format!("{e:?}")))?;
+    DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| PlanError::Setup(format!("{e:?}")))
+}
+
+/// Solves the step program once; returns the displacement.
+pub fn solve_step(pr: &StepProblem) -> Result<[f64; 3], PlanError> {
+    let mut solver = new_solver(pr)?;
+    solver.solve();
+    solution(&solver)
+}
+
+/// A step-program solver kept across control steps: the factorisation's structure is set up
+/// once per program structure (approach cone on or off, weights), then every step only the
+/// problem vectors q and b are replaced and the program re-solved.
+#[derive(Default)]
+pub struct MotionSolver {
+    solver: Option<(Option<u64>, [u64; 3], DefaultSolver<f64>)>,
+    pub setups: u32,
+}
+
+impl MotionSolver {
+    pub fn solve(&mut self, pr: &StepProblem) -> Result<[f64; 3], PlanError> {
+        let key = (pr.cone.map(f64::to_bits), [pr.w_track.to_bits(), pr.w_smooth.to_bits(), pr.w_slack.to_bits()]);
+        match &mut self.solver {
+            Some((c, w, solver)) if (*c, *w) == key => {
+                let (_, q, _, b, _) = program(pr);
+                solver.update_q(&q).map_err(|e| PlanError::Setup(e.to_string()))?;
+                solver.update_b(&b).map_err(|e| PlanError::Setup(e.to_string()))?;
+                solver.solve();
+                solution(solver)
+            }
+            _ => {
+                let mut solver = new_solver(pr)?;
+                self.setups += 1;
+                solver.solve();
+                let out = solution(&solver);
+                self.solver = Some((key.0, key.1, solver));
+                out
+            }
+        }
+    }
+}
+
+/// Which motion predictor DGRMA uses: the Kalman filter (its public code's default) or the LSTM.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum PredictorKind {
+    #[default]
+    Kalman,
+    Lstm,
+}
+
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct DgrmaConfig {
+    pub predictor: PredictorKind,
+    /// Folder of the LSTM's `predictor.json` and `predictor.safetensors`.
+    pub predictor_dir: std::path::PathBuf,
     /// Pre-grasp back-off along the approach (m).
     pub backoff: f64,
     /// Candidates checked with IK: the best `top_k` by reachability and by motion quality.
@@ -133,6 +195,8 @@ pub struct DgrmaConfig {
 impl Default for DgrmaConfig {
     fn default() -> Self {
         DgrmaConfig {
+            predictor: PredictorKind::Kalman,
+            predictor_dir: "baselines/models".into(),
             backoff: 0.06,
             top_k: 5,
             reselect_every: 10,
@@ -175,7 +239,12 @@ pub enum Phase {
 pub struct Planning {
     pub grasps: GraspDatabase,
     pub reach: ReachabilityMap,
+    /// The LSTM predictor, when the configuration asks for it.
+    pub lstm: Option<Lstm>,
 }
+
+/// Control steps of pose history the LSTM needs (5 samples at 5 Hz, control at 20 Hz).
+const HISTORY_STEPS: usize = 17;
 
 pub struct Dgrma {
     cfg: DgrmaConfig,
@@ -188,6 +257,8 @@ pub struct Dgrma {
     timer: u32,
     d_prev: [f64; 3],
     yaw_cmd: Option<f64>,
+    history: std::collections::VecDeque<[f64; 3]>,
+    motion: MotionSolver,
     /// Time of the last conic solve and of all of them (s), and their count, for the benchmark.
     pub last_solve_s: f64,
     pub solve_s_total: f64,
@@ -215,6 +286,8 @@ impl Dgrma {
             timer: 0,
             d_prev: [0.0; 3],
             yaw_cmd: None,
+            history: std::collections::VecDeque::with_capacity(HISTORY_STEPS),
+            motion: MotionSolver::default(),
             last_solve_s: 0.0,
             solve_s_total: 0.0,
             solves: 0,
@@ -264,6 +337,9 @@ impl Dgrma {
         let mut by_motion = scored.clone();
         by_motion.sort_by(|a, b| b.2.total_cmp(&a.2));
         let mut check: Vec<usize> = by_reach.iter().take(self.cfg.top_k).map(|x| x.0).collect();
+        if let Some(c) = self.chosen.filter(|c| !check.contains(c)) {
+            check.push(c); // the current grasp is always re-checked
+        }
         for x in by_motion.iter().take(self.cfg.top_k) {
             if !check.contains(&x.0) {
                 check.push(x.0);
@@ -283,7 +359,11 @@ impl Dgrma {
             if sol.pos_err > 3e-3 || sol.rot_err > 3e-2 {
                 continue;
             }
-            let dq: f64 = sol.q.iter().zip(&o.q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+            let mut dq: f64 = sol.q.iter().zip(&o.q).map(|(a, b)| (a - b) * (a - b)).sum::<f64>().sqrt();
+            if Some(i) == self.chosen {
+                // hysteresis: switching grasps while closing in makes the jaw chase two targets
+                dq *= 0.7;
+            }
             if best.is_none_or(|(_, d)| dq < d) {
                 best = Some((i, dq));
             }
@@ -291,7 +371,25 @@ impl Dgrma {
         best.map(|b| b.0)
     }
 
+    /// The object's pose `tau` seconds ahead: the LSTM at its horizons once it has a full
+    /// history, the Kalman filter otherwise (and always for the velocity).
+    fn predict(&self, o: &Obs, tau: f64) -> Prediction {
+        let kf = self.ukf.predict_ahead(tau);
+        let Some(lstm) = self.plan.lstm.as_ref().filter(|_| self.cfg.predictor == PredictorKind::Lstm) else {
+            return kf;
+        };
+        if self.history.len() < HISTORY_STEPS {
+            return kf;
+        }
+        let poses: Vec<[f64; 3]> = (0..5).map(|k| self.history[4 * k]).collect();
+        match lstm.predict(&poses, tau) {
+            Some(d) => Prediction { x: o.obj_pos[0] + d[0], y: o.obj_pos[1] + d[1], yaw: wrap(o.obj_yaw + d[2]), ..kf },
+            None => kf,
+        }
+    }
+
     fn start_episode(&mut self) {
+        self.history.clear();
         self.ukf.reset();
         self.phase = Phase::Track;
         self.chosen = None;
@@ -320,6 +418,10 @@ impl Controller for Dgrma {
         }
         self.ukf.predict(dt);
         self.ukf.update([o.obj_pos[0], o.obj_pos[1], o.obj_yaw]);
+        if self.history.len() == HISTORY_STEPS {
+            self.history.pop_front();
+        }
+        self.history.push_back([o.obj_pos[0], o.obj_pos[1], o.obj_yaw]);
         let Some(cands) = self.plan.grasps.objects.get(o.obj_id) else {
             return [0.0, 0.0, 0.0, 0.0, 1.0];
         };
@@ -332,7 +434,7 @@ impl Controller for Dgrma {
         let dist =
             ((o.tcp[0] - ref_pt[0]).powi(2) + (o.tcp[1] - ref_pt[1]).powi(2) + (o.tcp[2] - ref_pt[2]).powi(2)).sqrt();
         let tau = if self.phase == Phase::Track { horizon(dist) } else { 2.0 * dt };
-        let pr = self.ukf.predict_ahead(tau);
+        let pr = self.predict(o, tau);
         if self.phase == Phase::Track && (self.chosen.is_none() || self.since_select >= self.cfg.reselect_every) {
             if let Some(i) = self.select(o, [pr.x, pr.y], pr.yaw, [pr.vx, pr.vy]) {
                 self.chosen = Some(i);
@@ -388,7 +490,7 @@ impl Controller for Dgrma {
             w_slack: self.cfg.w_slack,
         };
         let t0 = Instant::now();
-        let d = match solve_step(&problem) {
+        let d = match self.motion.solve(&problem) {
             Ok(d) => d,
             Err(_) => {
                 self.solve_failures += 1;
@@ -467,6 +569,24 @@ mod tests {
         pr.cone = Some(1.0);
         let d = solve_step(&pr).unwrap();
         assert!(close(d, [0.0, 0.0, -0.004], 1e-4), "{d:?}");
+    }
+
+    #[test]
+    fn re_solving_with_new_data_matches_a_fresh_solve() {
+        let mut ms = MotionSolver::default();
+        for k in 0..20 {
+            let t = k as f64 * 0.05;
+            let mut pr = problem([0.4 + 0.004 * t, 0.01 * t, 0.15], [0.45, 0.05 * t, 0.1]);
+            pr.w_smooth = 0.05;
+            pr.d_prev = [0.001, -0.002, 0.0];
+            if k >= 10 {
+                pr.cone = Some(1.0);
+            }
+            let a = ms.solve(&pr).unwrap();
+            let b = solve_step(&pr).unwrap();
+            assert!(close(a, b, 1e-7), "step {k}: {a:?} vs {b:?}");
+        }
+        assert_eq!(ms.setups, 2, "one set-up per program structure");
     }
 
     #[test]

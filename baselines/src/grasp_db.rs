@@ -18,6 +18,11 @@ pub const JAW_OPENING: f64 = 0.08;
 const CLEARANCE: f64 = 0.005;
 /// Half height of the finger pads (m); the pads must stay this far above the object's bottom.
 const PAD_HALF: f64 = 0.0125;
+/// The hand's underside is 4.5 cm above the TCP: no part of the object may rise above
+/// `grasp z + HAND_CLEARANCE`, or the hand would hit it on the way down.
+const HAND_CLEARANCE: f64 = 0.04;
+/// Smallest sideways tolerance of a kept grasp (m).
+const MIN_SLOT: f64 = 0.004;
 
 /// A collision primitive of an object in the object's frame (box half extents, or for an
 /// upright capsule: radius, radius, half height with the caps).
@@ -55,6 +60,7 @@ impl Grasp {
 /// Candidate grasps of one object; `backoff` is the pre-grasp distance (m).
 pub fn generate(shapes: &[Shape], predefined: &GraspSpec, backoff: f64) -> Vec<Grasp> {
     let bottom = shapes.iter().map(|s| s.pos[2] - s.half[2]).fold(f64::INFINITY, f64::min);
+    let top_all = shapes.iter().map(|s| s.pos[2] + s.half[2]).fold(f64::NEG_INFINITY, f64::max);
     let mk = |pos: [f64; 3], yaw: f64, width: f64, slot: f64| Grasp {
         pos,
         yaw,
@@ -76,8 +82,8 @@ pub fn generate(shapes: &[Shape], predefined: &GraspSpec, backoff: f64) -> Vec<G
         let top = s.pos[2] + s.half[2];
         let depth = (2.0 * s.half[2] - 0.01).clamp(0.0, 0.03);
         let z = top - depth;
-        if z - PAD_HALF < bottom + 0.005 {
-            continue; // the pads would touch the plate
+        if z - PAD_HALF < bottom + 0.005 || top_all > z + HAND_CLEARANCE {
+            continue; // the pads would touch the plate, or the hand the object's top
         }
         if s.kind == "capsule" {
             let width = 2.0 * s.half[0];
@@ -101,7 +107,9 @@ pub fn generate(shapes: &[Shape], predefined: &GraspSpec, backoff: f64) -> Vec<G
                 let mut p = [s.pos[0], s.pos[1], z];
                 p[slide] += off;
                 let slot = (s.half[slide] - off.abs() - 0.0095).max(0.0);
-                out.push(mk(p, yaw, width, slot));
+                if slot >= MIN_SLOT {
+                    out.push(mk(p, yaw, width, slot));
+                }
             }
         }
     }
@@ -109,7 +117,7 @@ pub fn generate(shapes: &[Shape], predefined: &GraspSpec, backoff: f64) -> Vec<G
 }
 
 /// Version of the generator: a cached database of another version is rebuilt.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
 
 /// Every object's candidates, in object-id order (serialised as the cache file).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
@@ -149,6 +157,21 @@ mod tests {
             assert_eq!(c.yaw, 0.0);
             assert!((c.width - 0.038).abs() < 1e-12);
         }
+    }
+
+    #[test]
+    fn grasps_low_on_a_body_under_a_neck_are_dropped() {
+        // a bottle: body, shoulder, cap; the hand would hit the cap if grasping the body low
+        let shapes = vec![
+            Shape { kind: "box".into(), pos: [0.0, 0.0, -0.025], half: [0.0475, 0.029, 0.07] },
+            Shape { kind: "box".into(), pos: [0.0, 0.0, 0.06], half: [0.03, 0.022, 0.015] },
+            Shape { kind: "box".into(), pos: [0.0, 0.0, 0.085], half: [0.011, 0.011, 0.01] },
+        ];
+        let pre = GraspSpec { pos: [0.0, 0.0, 0.055], yaw: 0.0, width: 0.044 };
+        let g = generate(&shapes, &pre, 0.06);
+        assert!(g.len() > 1);
+        assert!(g.iter().all(|c| c.pos[2] + HAND_CLEARANCE >= 0.095 - 1e-9), "{g:?}");
+        assert!(g[1..].iter().all(|c| c.slot_tolerance >= MIN_SLOT));
     }
 
     #[test]

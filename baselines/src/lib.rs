@@ -12,6 +12,7 @@
 pub mod dgrma;
 pub mod grasp_db;
 pub mod kinematics;
+pub mod lstm;
 pub mod reachability;
 pub mod ukf;
 pub mod ukf_cp;

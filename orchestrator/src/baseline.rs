@@ -9,8 +9,9 @@ use std::path::Path;
 use anyhow::{bail, Context, Result};
 use std::sync::Arc;
 
-use baselines::dgrma::{Dgrma, DgrmaConfig, Planning};
+use baselines::dgrma::{Dgrma, DgrmaConfig, Planning, PredictorKind};
 use baselines::grasp_db::{GraspDatabase, Shape};
+use baselines::lstm::Lstm;
 use baselines::reachability::{Grid, ReachabilityMap};
 use baselines::ukf_cp::{UkfCp, UkfCpConfig};
 use baselines::{act_batch, write_atomic, Controller, GraspSpec};
@@ -82,8 +83,23 @@ pub fn run<C: Controller>(
         final_phase: vec![""; n],
     };
     let mut finished = vec![false; n];
+    // GRASPARL_TRACE=i prints slot i's observations and actions (debugging a controller)
+    let trace: Option<usize> = std::env::var("GRASPARL_TRACE").ok().and_then(|v| v.parse().ok());
     for _ in 0..b.info.max_steps {
         let actions = act_batch(&mut ctrls, &obs);
+        if let Some(i) = trace.filter(|&i| i < n && !finished[i]) {
+            let o = &obs[i];
+            eprintln!(
+                "trace {i} step {} phase {} tcp {:.3?} yaw {:.2} obj {:.3?} yaw {:.2} action {:.2?}",
+                o.step,
+                ctrls[i].phase_name(),
+                o.tcp,
+                o.tcp_yaw,
+                o.obj_pos,
+                o.obj_yaw,
+                actions[i]
+            );
+        }
         let phases: Vec<&'static str> = ctrls.iter().map(|c| c.phase_name()).collect();
         let r = b.step(&actions)?;
         for (i, fin) in finished.iter_mut().enumerate() {
@@ -107,6 +123,9 @@ pub fn run<C: Controller>(
     for (i, fin) in finished.iter().enumerate() {
         if !fin {
             ep.final_phase[i] = ctrls[i].phase_name();
+        }
+        if trace.is_some() && !ep.success[i] {
+            eprintln!("slot {i} failed in phase {}", ep.final_phase[i]);
         }
     }
     Ok(ep)
@@ -153,7 +172,11 @@ pub fn planning(b: &PyBackend<'_>, cfg: &DgrmaConfig, cache: &Path) -> Result<Ar
     let l = b.info.limits;
     let grid = Grid { low: l.area_low, high: l.area_high, ..Grid::default() };
     let reach = ReachabilityMap::cached(&cache.join("reachability.json"), grid)?;
-    Ok(Arc::new(Planning { grasps, reach }))
+    let lstm = match cfg.predictor {
+        PredictorKind::Lstm => Some(Lstm::load(&cfg.predictor_dir)?),
+        PredictorKind::Kalman => None,
+    };
+    Ok(Arc::new(Planning { grasps, reach, lstm }))
 }
 
 pub fn dgrma_controllers(b: &PyBackend<'_>, cfg: &BaselinesConfig, plan: &Arc<Planning>, n: usize) -> Vec<Dgrma> {

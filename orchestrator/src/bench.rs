@@ -100,6 +100,7 @@ pub fn run(batches: &[usize], steps: usize) -> Vec<BaselineBench> {
     let plan = Arc::new(Planning {
         grasps: GraspDatabase::build(&shapes, &grasps, 0.06),
         reach: ReachabilityMap::compute(Grid::default()),
+        lstm: None,
     });
     let threads = rayon::current_num_threads();
     let mut out = Vec::new();

@@ -31,6 +31,8 @@ pub enum Command {
     },
     /// Run a classical baseline controller over episodes and print SR and AEL.
     Baseline(BaselineArgs),
+    /// Train DGRMA's LSTM motion predictor on the line, sine and circle movers (JAX).
+    TrainPredictor(TrainPredictorArgs),
     /// The main job on the embedded defaults (what `make demo` runs).
     Demo(DemoArgs),
 }
@@ -159,6 +161,17 @@ pub struct PatternsArgs {
     /// Episodes drawn per pattern.
     #[arg(long, default_value_t = 6)]
     pub episodes: usize,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+}
+
+#[derive(Args, Debug)]
+pub struct TrainPredictorArgs {
+    /// Folder for predictor.json and predictor.safetensors.
+    #[arg(long, default_value = "baselines/models")]
+    pub out: String,
+    #[arg(long, default_value_t = 3000)]
+    pub steps: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
 }
@@ -386,6 +399,15 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
 fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
     match command {
         Command::Baseline(a) => baseline_cmd(py, &a),
+        Command::TrainPredictor(a) => {
+            if a.steps == 0 {
+                bail!("--steps must be positive");
+            }
+            let m: Value =
+                bridge::call(py, "train_predictor", kwargs(json!({"out": a.out, "steps": a.steps, "seed": a.seed})))?;
+            println!("{}", serde_json::to_string_pretty(&m)?);
+            Ok(0)
+        }
         Command::EnvCheck(a) => env_check(py, &a),
         Command::Bench { what: BenchCommand::Env(a) } => bench_env(py, &a),
         Command::Bench { what: BenchCommand::Baselines(a) } => {
