@@ -54,10 +54,15 @@ def test_rust_fk_fixture_is_current():
     cases = json.loads(FIXTURE.read_text())
     assert len(cases) >= 10
     for c in cases:
+        mujoco.mj_resetData(m, d)
         d.qpos[scene.Layout.arm_q] = c["q"]
         mujoco.mj_kinematics(m, d)
         np.testing.assert_allclose(d.site("tcp").xpos, c["pos"], atol=1e-7)
         np.testing.assert_allclose(d.site("tcp").xmat.reshape(3, 3), c["rot"], atol=1e-7)
+        mujoco.mj_forward(m, d)
+        jp, jr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        mujoco.mj_jacSite(m, d, jp, jr, m.site("tcp").id)
+        np.testing.assert_allclose(np.vstack([jp[:, :7], jr[:, :7]]), c["jac"], atol=1e-7)
     assert np.all(np.array([c["q"] for c in cases]) >= ch.q_low - 1e-9)
 
 

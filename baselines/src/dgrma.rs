@@ -30,7 +30,7 @@ use crate::kinematics::ik_top_down;
 use crate::lstm::Lstm;
 use crate::reachability::ReachabilityMap;
 use crate::ukf::{wrap, Prediction, Ukf, UkfConfig};
-use crate::{Action, Controller, Limits, Obs};
+use crate::{Action, Controller, Limits, Obs, Phase};
 
 #[derive(Debug, Error, PartialEq)]
 pub enum PlanError {
@@ -227,14 +227,6 @@ pub fn horizon(dist: f64) -> f64 {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
-    Track,
-    Approach,
-    Close,
-    Lift,
-}
-
 /// Shared, read-only planning data: the grasp database and the reachability map.
 pub struct Planning {
     pub grasps: GraspDatabase,
@@ -403,12 +395,7 @@ impl Dgrma {
 
 impl Controller for Dgrma {
     fn phase_name(&self) -> &'static str {
-        match self.phase {
-            Phase::Track => "track",
-            Phase::Approach => "approach",
-            Phase::Close => "close",
-            Phase::Lift => "lift",
-        }
+        self.phase.name()
     }
 
     fn act(&mut self, o: &Obs) -> Action {

@@ -162,6 +162,7 @@ mod tests {
         q: [f64; 7],
         pos: [f64; 3],
         rot: [[f64; 3]; 3],
+        jac: [[f64; 7]; 6],
     }
 
     fn cases() -> Vec<Case> {
@@ -180,6 +181,18 @@ mod tests {
                 assert!((pose.pos[i] - c.pos[i]).abs() < 1e-6, "pos {i}: {} vs {}", pose.pos[i], c.pos[i]);
                 for j in 0..3 {
                     assert!((pose.rot[(i, j)] - c.rot[i][j]).abs() < 1e-6);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn jacobian_matches_mujoco() {
+        for c in &cases() {
+            let (_, j) = fk_jacobian(&c.q);
+            for r in 0..6 {
+                for k in 0..7 {
+                    assert!((j[(r, k)] - c.jac[r][k]).abs() < 1e-6, "row {r} col {k}");
                 }
             }
         }

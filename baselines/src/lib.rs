@@ -168,6 +168,27 @@ impl Stall {
     }
 }
 
+/// The phases both baselines go through: track the object from above, close in on the grasp,
+/// close the gripper, lift.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    Track,
+    Approach,
+    Close,
+    Lift,
+}
+
+impl Phase {
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::Track => "track",
+            Phase::Approach => "approach",
+            Phase::Close => "close",
+            Phase::Lift => "lift",
+        }
+    }
+}
+
 /// A per-environment controller.
 pub trait Controller: Send {
     /// Called at every control step; a step of 0 starts a new episode.

@@ -5,7 +5,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::ukf::{wrap, Ukf, UkfConfig};
-use crate::{Action, Controller, GraspSpec, Limits, Obs};
+use crate::{Action, Controller, GraspSpec, Limits, Obs, Phase};
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -49,14 +49,6 @@ impl Default for UkfCpConfig {
             ukf: UkfConfig::default(),
         }
     }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Phase {
-    Track,
-    Descend,
-    Close,
-    Lift,
 }
 
 #[derive(Clone, Debug)]
@@ -107,12 +99,7 @@ impl UkfCp {
 
 impl Controller for UkfCp {
     fn phase_name(&self) -> &'static str {
-        match self.phase {
-            Phase::Track => "track",
-            Phase::Descend => "descend",
-            Phase::Close => "close",
-            Phase::Lift => "lift",
-        }
+        self.phase.name()
     }
 
     fn act(&mut self, o: &Obs) -> Action {
@@ -144,7 +131,7 @@ impl Controller for UkfCp {
         let yaw_t = crate::jaw_target(tcp_yaw, p.yaw + grasp.yaw);
         let target = match self.phase {
             Phase::Track => [gp[0], gp[1], gp[2] + self.cfg.hover],
-            Phase::Descend | Phase::Close => gp,
+            Phase::Approach | Phase::Close => gp,
             Phase::Lift => [gp[0], gp[1], gp[2].max(o.obj_z0 + grasp.pos[2]) + self.cfg.lift],
         };
         let target = [target[0], target[1], target[2].max(self.limits.area_low[2])];
@@ -157,9 +144,9 @@ impl Controller for UkfCp {
                     && err[2].abs() < 0.02
                     && yaw_err.abs() < self.cfg.align_yaw =>
             {
-                Phase::Descend
+                Phase::Approach
             }
-            Phase::Descend if norm(&err) < self.cfg.grasp_tol || self.stall.stalled(norm(&err)) => Phase::Close,
+            Phase::Approach if norm(&err) < self.cfg.grasp_tol || self.stall.stalled(norm(&err)) => Phase::Close,
             Phase::Close if self.timer >= self.cfg.close_steps => Phase::Lift,
             ph => ph,
         };
@@ -179,7 +166,7 @@ impl Controller for UkfCp {
         }
         let w = (self.cfg.k_yaw * yaw_err + p.yaw_rate).clamp(-self.limits.robot_yaw_rate, self.limits.robot_yaw_rate);
         self.yaw_cmd = Some((tcp_yaw + w * dt).clamp(-crate::JAW_YAW_LIMIT, crate::JAW_YAW_LIMIT));
-        let open = matches!(self.phase, Phase::Track | Phase::Descend);
+        let open = matches!(self.phase, Phase::Track | Phase::Approach);
         self.limits.action(v, w, o.obj_yaw, open)
     }
 }
