@@ -1,0 +1,53 @@
+"""Self-play rollouts on the MJX game (CPU, tiny batch): shapes, the episode bookkeeping, and a
+learner update on real experience for both agents."""
+
+from __future__ import annotations
+
+import functools
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from jax_env import learner, selfplay
+from jax_env.config import EnvConfig
+from jax_env.env import Env
+from jax_env.learner import LearnerConfig
+
+
+def test_adversarial_rollout_and_update_on_the_mjx_game():
+    env = Env(EnvConfig(max_steps=6), backend="mjx")
+    B, T = 2, 8
+    cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
+    robot = learner.init(jax.random.key(0), cfg, env.reset(jax.random.key(0), batch=1).game.obs_robot.shape[-1], 5)
+    mover = learner.init(jax.random.key(1), cfg, env.reset(jax.random.key(0), batch=1).game.obs_mover.shape[-1], 3)
+    s = env.reset(jax.random.key(2), batch=B)
+    c = selfplay.init_carry(s, robot, mover)
+    roll = jax.jit(functools.partial(selfplay.rollout, env), static_argnames=("steps",))
+    c, seg_r, seg_m, stats = roll(robot, mover, c, jax.random.key(3), steps=T)
+    assert seg_r.obs.shape == (T, B, 37) and seg_m.obs.shape == (T, B, 40)
+    assert seg_r.raw.shape == (T, B, 5) and seg_m.raw.shape == (T, B, 3)
+    # episodes of 6 steps: the first step starts one, the 7th starts the next
+    dp = np.asarray(seg_r.done_prev)
+    assert dp[0].all() and dp[6].all() and not dp[1:6].any()
+    assert int(stats["episodes"]) == B and float(stats["episode_length"]) == 6.0
+    assert np.all(np.isfinite(np.asarray(seg_r.reward))) and np.all(np.isfinite(np.asarray(seg_m.reward)))
+    robot2, m_r = learner.update(robot, seg_r, jax.random.key(4), 0.96)
+    mover2, m_m = learner.update(mover, seg_m, jax.random.key(5), 0.99)
+    assert all(np.isfinite(float(v)) for v in {**m_r, **m_m}.values())
+    changed = jax.tree.map(lambda a, b: bool(jnp.any(a != b)), robot.params, robot2.params)
+    assert any(jax.tree.leaves(changed))
+
+
+def test_rollout_against_scripted_movers():
+    env = Env(EnvConfig(max_steps=300), backend="mjx", patterns=("line", "circle"))
+    cfg = LearnerConfig(network="mlp", hidden=(16,), history=2)
+    robot = learner.init(jax.random.key(0), cfg, 37, 5)
+    s = env.reset(jax.random.key(1), batch=2)
+    c = selfplay.init_carry(s, robot, None)
+    c, seg_r, seg_m, stats = jax.jit(functools.partial(selfplay.rollout, env), static_argnames=("steps",))(
+        robot, None, c, jax.random.key(2), steps=4)
+    assert seg_m is None and c.mover is None
+    plate = np.asarray(c.env.game.qpos[:, 9:11] - s.game.qpos[:, 9:11])
+    assert np.all(np.linalg.norm(plate, axis=1) > 0) or np.all(np.asarray(s.game.ratio) == 0)
+    assert int(stats["episodes"]) == 0 and np.asarray(seg_r.done_prev)[0].all()
