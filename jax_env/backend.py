@@ -21,7 +21,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import game, movers, objects
+from . import game, objects
 from .commands import resolve_backend
 from .config import EnvConfig, PATTERNS, TEST_PATTERNS
 from .env import Env, State
@@ -106,8 +106,3 @@ def _shapes(o: objects.YcbObject) -> list[dict[str, Any]]:
         out.append({"kind": "capsule", "pos": list(map(float, o.capsule.pos)), "half": [float(r), float(r), float(hz + r)]})
     return out
 
-
-def pattern_id(name: str) -> int:
-    if name not in movers.PATTERN_ID:
-        raise ValueError(f"unknown pattern {name!r}; choose 'still' or from {', '.join(PATTERNS)}")
-    return movers.PATTERN_ID[name]

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+import io
 import os
 import pathlib
-import tempfile
 
 import jax
 import jax.numpy as jnp
@@ -13,7 +13,8 @@ import numpy as np
 from . import movers
 from .config import EnvConfig, PATTERNS
 from .env import Env
-from .scene import Layout
+from .files import write_atomic
+from .scene import PLATE_BASE, Layout
 
 
 def pattern_tracks(env: Env, pattern: str, episodes: int, seed: int, ratio=(0.3, 0.5)) -> np.ndarray:
@@ -25,7 +26,6 @@ def pattern_tracks(env: Env, pattern: str, episodes: int, seed: int, ratio=(0.3,
     for _ in range(env.cfg.max_steps - 1):
         s = env.step(s, idle)
         xy.append(np.asarray(s.game.qpos[:, Layout.plate_q][:, :2]))
-    from .scene import PLATE_BASE
     return np.stack(xy, 1) + PLATE_BASE
 
 
@@ -65,12 +65,7 @@ def patterns_figure(out: str | os.PathLike, episodes: int = 6, seed: int = 0) ->
     fig.suptitle(f"Plate trajectories of the scripted movers (top view, {episodes} episodes each, "
                  f"speed ratio 0.3-0.5, dots = start, dashed = mover area), executed in the physics", fontsize=10)
     fig.tight_layout()
-    out = pathlib.Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, suffix=out.suffix)  # atomic write
-    os.close(fd)
-    fig.savefig(tmp, dpi=110)
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=110, format=pathlib.Path(out).suffix.lstrip(".") or "png")
     plt.close(fig)
-    os.chmod(tmp, 0o644)  # mkstemp makes files private
-    os.replace(tmp, out)
-    return out
+    return write_atomic(out, buf.getvalue())

@@ -225,12 +225,14 @@ def update(st: LearnerState, seg: Segment, key: jax.Array, discount: float | jax
     return st.replace(params=params, opt_state=opt_state, norm=norm, step=st.step + 1), metrics
 
 
-def flat_params(st: LearnerState) -> dict[str, jax.Array]:
-    """Parameters as a flat name -> array map (what crosses to Rust and into safetensors)."""
-    out = {}
-    for path, leaf in jax.tree_util.tree_flatten_with_path(st.params)[0]:
-        out["/".join(p.key for p in path)] = leaf
-    return out
+def _name(path: tuple) -> str:
+    return "/".join(p.key for p in path)
+
+
+def flat_params(params: Any) -> dict[str, jax.Array]:
+    """A parameter tree as a flat name -> array map (what crosses to Rust and into
+    safetensors); names join the module path with '/', e.g. `cell/hi/kernel`."""
+    return {_name(path): leaf for path, leaf in jax.tree_util.tree_flatten_with_path(params)[0]}
 
 
 def load_flat(st: LearnerState, flat: dict[str, Any]) -> LearnerState:
@@ -238,14 +240,14 @@ def load_flat(st: LearnerState, flat: dict[str, Any]) -> LearnerState:
     leaves, treedef = jax.tree_util.tree_flatten_with_path(st.params)
     new = []
     for path, leaf in leaves:
-        name = "/".join(p.key for p in path)
+        name = _name(path)
         if name not in flat:
             raise ValueError(f"parameter {name!r} missing")
         arr = jnp.asarray(flat[name], leaf.dtype)
         if arr.shape != leaf.shape:
             raise ValueError(f"parameter {name!r} has shape {arr.shape}, expected {leaf.shape}")
         new.append(arr)
-    extra = sorted(set(flat) - {"/".join(p.key for p in path) for path, _ in leaves})
+    extra = sorted(set(flat) - {_name(path) for path, _ in leaves})
     if extra:
         raise ValueError(f"unexpected parameter(s) {extra}")
     return st.replace(params=jax.tree_util.tree_unflatten(treedef, new))

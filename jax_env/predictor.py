@@ -12,9 +12,7 @@ file with a JSON index (shapes, scales, horizons) that the Rust controller loads
 from __future__ import annotations
 
 import json
-import os
 import pathlib
-import tempfile
 import time
 from typing import Any
 
@@ -25,6 +23,8 @@ import numpy as np
 import optax
 
 from . import movers
+from .files import write_atomic
+from .learner import flat_params
 from .config import EnvConfig, TRAIN_PATTERNS
 
 HISTORY = 5
@@ -83,23 +83,6 @@ def dataset(key: jax.Array, episodes: int, cfg: EnvConfig) -> tuple[jax.Array, j
     return x.reshape(-1, HISTORY, 3), y.reshape(-1, 3 * len(HORIZONS))
 
 
-def flat_params(params: Any) -> dict[str, np.ndarray]:
-    out = {}
-    for path, leaf in jax.tree_util.tree_flatten_with_path(params)[0]:
-        name = "/".join(p.key for p in path)
-        out[name] = np.asarray(leaf, np.float32)
-    return out
-
-
-def _atomic_write(path: pathlib.Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-    with os.fdopen(fd, "wb") as f:
-        f.write(data)
-    os.chmod(tmp, 0o644)  # mkstemp makes files private
-    os.replace(tmp, path)
-
-
 def train(out: str, steps: int = 3000, episodes: int = 1536, batch: int = 512, seed: int = 0) -> dict[str, Any]:
     from safetensors.numpy import save
 
@@ -141,13 +124,13 @@ def train(out: str, steps: int = 3000, episodes: int = 1536, batch: int = 512, s
                "const_velocity_error_1s_m": err(cv, yv, 0), "const_velocity_error_2s_m": err(cv, yv, 1),
                "wall_s": time.perf_counter() - t0}
     outdir = pathlib.Path(out)
-    tensors = flat_params(params)
-    _atomic_write(outdir / "predictor.safetensors", save(tensors))
+    tensors = {k: np.asarray(v, np.float32) for k, v in flat_params(params).items()}
+    write_atomic(outdir / "predictor.safetensors", save(tensors))
     index = {"format": "grasparl-lstm-predictor/1", "history": HISTORY, "sample_dt": SAMPLE_EVERY * 0.05,
              "horizons": list(HORIZONS), "pos_scale": POS_SCALE, "units": UNITS,
              "tensors": {k: list(v.shape) for k, v in tensors.items()},
              "trained_on": list(TRAIN_PATTERNS), "speed_ratio": list(SPEED_RATIO), "metrics": metrics}
-    _atomic_write(outdir / "predictor.json", json.dumps(index, indent=1).encode())
+    write_atomic(outdir / "predictor.json", json.dumps(index, indent=1).encode())
     return metrics
 
 

@@ -73,9 +73,9 @@ def test_recurrent_replay_reproduces_rollout_log_probs():
 def test_parameters_round_trip_and_mismatches_are_errors():
     cfg = LearnerConfig(network="mlp", hidden=(16,))
     st = learner.init(jax.random.key(3), cfg, OBS, ACT)
-    flat = learner.flat_params(st)
+    flat = learner.flat_params(st.params)
     st2 = learner.load_flat(learner.init(jax.random.key(4), cfg, OBS, ACT), {k: np.asarray(v) for k, v in flat.items()})
-    for k, v in learner.flat_params(st2).items():
+    for k, v in learner.flat_params(st2.params).items():
         np.testing.assert_array_equal(np.asarray(v), np.asarray(flat[k]))
     bad = dict(flat)
     bad["pi_out/kernel"] = np.zeros((3, 3))
