@@ -27,6 +27,7 @@ class EnvConfig:
     robot_area_low: tuple[float, float, float] = (0.20, -0.50, 0.055)
     robot_area_high: tuple[float, float, float] = (0.60, 0.50, 0.30)
     home_tcp: tuple[float, float, float] = (0.40, 0.0, 0.25)
+    jaw_yaw_limit: float = 2.6       # rad: the commanded jaw yaw stays within +-this
     ik_iterations: int = 4
     ik_damping: float = 0.02
     cmd_leash: float = 0.02           # m: commanded pose kept this close to the real TCP

@@ -182,7 +182,7 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     d_world = rot_z(yaw_of(R_obj)) @ d_obj
     cmd = jnp.clip(g.cmd_pos + d_world, jnp.asarray(cfg.robot_area_low), jnp.asarray(cfg.robot_area_high))
     cmd = tcp + _clip_norm(cmd - tcp, cfg.cmd_leash)
-    yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -2.6, 2.6)
+    yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -cfg.jaw_yaw_limit, cfg.jaw_yaw_limit)
     q = ik(st, g.q_ik, cmd, yaw)
     grip = (a_robot[4] > 0).astype(jnp.float32)
     finger = jnp.where(grip > 0, OPEN, CLOSED)

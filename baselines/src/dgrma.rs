@@ -248,7 +248,7 @@ pub struct Dgrma {
     since_select: u32,
     timer: u32,
     d_prev: [f64; 3],
-    yaw_cmd: Option<f64>,
+    jaw: crate::Jaw,
     history: std::collections::VecDeque<[f64; 3]>,
     motion: MotionSolver,
     /// Time of the last conic solve and of all of them (s), and their count, for the benchmark.
@@ -277,7 +277,7 @@ impl Dgrma {
             since_select: 0,
             timer: 0,
             d_prev: [0.0; 3],
-            yaw_cmd: None,
+            jaw: crate::Jaw::default(),
             history: std::collections::VecDeque::with_capacity(HISTORY_STEPS),
             motion: MotionSolver::default(),
             last_solve_s: 0.0,
@@ -388,7 +388,7 @@ impl Dgrma {
         self.since_select = 0;
         self.timer = 0;
         self.d_prev = [0.0; 3];
-        self.yaw_cmd = None;
+        self.jaw = crate::Jaw::default();
         self.stall = crate::Stall::default();
     }
 }
@@ -433,9 +433,7 @@ impl Controller for Dgrma {
         let g = cands[self.chosen.unwrap_or(0)];
         let grasp_now = world(o, now.yaw, [now.x, now.y, 0.0], g.pos);
         let grasp_pred = world(o, pr.yaw, [pr.x, pr.y, 0.0], g.pos);
-        let tcp_yaw = *self.yaw_cmd.get_or_insert(o.tcp_yaw);
-        let yaw_t = crate::jaw_target(tcp_yaw, pr.yaw + g.yaw);
-        let yaw_err = wrap(yaw_t - tcp_yaw);
+        let yaw_err = self.jaw.error(o, pr.yaw + g.yaw, &self.limits);
         let to_grasp = [grasp_now[0] - o.tcp[0], grasp_now[1] - o.tcp[1], grasp_now[2] - o.tcp[2]];
         let d_grasp = (to_grasp[0].powi(2) + to_grasp[1].powi(2) + to_grasp[2].powi(2)).sqrt();
         let d_xy = (to_grasp[0].powi(2) + to_grasp[1].powi(2)).sqrt();
@@ -493,8 +491,7 @@ impl Controller for Dgrma {
         self.solves += 1;
         self.d_prev = d;
         let v = [d[0] / dt, d[1] / dt, d[2] / dt];
-        let w = (self.cfg.k_yaw * yaw_err + pr.yaw_rate).clamp(-self.limits.robot_yaw_rate, self.limits.robot_yaw_rate);
-        self.yaw_cmd = Some((tcp_yaw + w * dt).clamp(-crate::JAW_YAW_LIMIT, crate::JAW_YAW_LIMIT));
+        let w = self.jaw.rate(yaw_err, pr.yaw_rate, self.cfg.k_yaw, &self.limits);
         let open = matches!(self.phase, Phase::Track | Phase::Approach);
         self.limits.action(v, w, o.obj_yaw, open)
     }

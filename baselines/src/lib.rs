@@ -88,6 +88,8 @@ pub struct Limits {
     pub robot_yaw_rate: f64,
     pub area_low: [f64; 3],
     pub area_high: [f64; 3],
+    /// The environment keeps the commanded jaw yaw within ±this (rad).
+    pub jaw_yaw_limit: f64,
 }
 
 impl Default for Limits {
@@ -98,11 +100,25 @@ impl Default for Limits {
             robot_yaw_rate: 0.75,
             area_low: [0.2, -0.5, 0.055],
             area_high: [0.6, 0.5, 0.3],
+            jaw_yaw_limit: 2.6,
         }
     }
 }
 
 impl Limits {
+    /// The jaw yaw to aim for: of the two equivalent yaws of a parallel jaw (`desired` and
+    /// `desired + pi`), the one nearer `current` that stays inside the jaw's yaw range.
+    pub fn jaw_target(&self, current: f64, desired: f64) -> f64 {
+        let near = current + ukf::wrap(2.0 * (desired - current)) / 2.0;
+        let other = near - std::f64::consts::PI * (near - current).signum();
+        let lim = self.jaw_yaw_limit - 0.1;
+        if near.abs() <= lim || other.abs() > lim {
+            near
+        } else {
+            other
+        }
+    }
+
     /// Turns a world-frame TCP velocity and yaw rate into a normalised action.
     pub fn action(&self, v_world: [f64; 3], yaw_rate: f64, obj_yaw: f64, open: bool) -> Action {
         let (c, s) = (obj_yaw.cos(), obj_yaw.sin());
@@ -120,19 +136,28 @@ impl Limits {
     }
 }
 
-/// The environment keeps the commanded jaw yaw within this range (rad).
-pub const JAW_YAW_LIMIT: f64 = 2.6;
+/// The jaw yaw a controller commands: integrated by the controller as the environment
+/// integrates it (the same rate limit and range), turned toward a grasp yaw by P-control.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Jaw {
+    cmd: Option<f64>,
+}
 
-/// The jaw yaw to aim for: of the two equivalent yaws of a parallel jaw (`desired` and
-/// `desired + pi`), the one nearer `current` that stays inside the jaw's yaw range.
-pub fn jaw_target(current: f64, desired: f64) -> f64 {
-    let near = current + ukf::wrap(2.0 * (desired - current)) / 2.0;
-    let other = near - std::f64::consts::PI * (near - current).signum();
-    let lim = JAW_YAW_LIMIT - 0.1;
-    if near.abs() <= lim || other.abs() > lim {
-        near
-    } else {
-        other
+impl Jaw {
+    /// The error (rad) from the commanded yaw to the grasp yaw `desired` (see [`Limits::jaw_target`]);
+    /// the first call of an episode starts from the observed jaw yaw.
+    pub fn error(&mut self, o: &Obs, desired: f64, l: &Limits) -> f64 {
+        let cmd = *self.cmd.get_or_insert(o.tcp_yaw);
+        ukf::wrap(l.jaw_target(cmd, desired) - cmd)
+    }
+
+    /// The yaw rate to command: `gain` times `error` plus a feed-forward rate, within the rate
+    /// limit; advances the commanded yaw by it.
+    pub fn rate(&mut self, error: f64, feed_forward: f64, gain: f64, l: &Limits) -> f64 {
+        let w = (gain * error + feed_forward).clamp(-l.robot_yaw_rate, l.robot_yaw_rate);
+        let cmd = self.cmd.unwrap_or(0.0);
+        self.cmd = Some((cmd + w * l.control_dt).clamp(-l.jaw_yaw_limit, l.jaw_yaw_limit));
+        w
     }
 }
 
@@ -241,10 +266,11 @@ mod tests {
 
     #[test]
     fn jaw_target_picks_the_equivalent_yaw_inside_the_range() {
-        assert!((jaw_target(0.0, 0.3) - 0.3).abs() < 1e-12);
-        assert!((jaw_target(0.0, 0.3 + std::f64::consts::PI) - 0.3).abs() < 1e-9);
+        let l = Limits::default();
+        assert!((l.jaw_target(0.0, 0.3) - 0.3).abs() < 1e-12);
+        assert!((l.jaw_target(0.0, 0.3 + std::f64::consts::PI) - 0.3).abs() < 1e-9);
         // near the range's end the other equivalent yaw is taken
-        let t = jaw_target(2.4, 2.8);
+        let t = l.jaw_target(2.4, 2.8);
         assert!((t - (2.8 - std::f64::consts::PI)).abs() < 1e-9, "{t}");
     }
 

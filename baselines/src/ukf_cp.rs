@@ -4,7 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::ukf::{wrap, Ukf, UkfConfig};
+use crate::ukf::{Ukf, UkfConfig};
 use crate::{Action, Controller, GraspSpec, Limits, Obs, Phase};
 
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
@@ -61,7 +61,7 @@ pub struct UkfCp {
     timer: u32,
     integral: [f64; 3],
     last_err: Option<[f64; 3]>,
-    yaw_cmd: Option<f64>,
+    jaw: crate::Jaw,
     stall: crate::Stall,
 }
 
@@ -77,7 +77,7 @@ impl UkfCp {
             timer: 0,
             integral: [0.0; 3],
             last_err: None,
-            yaw_cmd: None,
+            jaw: crate::Jaw::default(),
             stall: crate::Stall::default(),
         }
     }
@@ -92,7 +92,7 @@ impl UkfCp {
         self.timer = 0;
         self.integral = [0.0; 3];
         self.last_err = None;
-        self.yaw_cmd = None;
+        self.jaw = crate::Jaw::default();
         self.stall = crate::Stall::default();
     }
 }
@@ -126,9 +126,7 @@ impl Controller for UkfCp {
             p.y + s * grasp.pos[0] + c * grasp.pos[1],
             o.obj_pos[2] + grasp.pos[2],
         ];
-        let tcp_yaw = *self.yaw_cmd.get_or_insert(o.tcp_yaw);
-        // the jaw is symmetric under a half turn: aim for the nearer of the two equivalent yaws
-        let yaw_t = crate::jaw_target(tcp_yaw, p.yaw + grasp.yaw);
+        let yaw_err = self.jaw.error(o, p.yaw + grasp.yaw, &self.limits);
         let target = match self.phase {
             Phase::Track => [gp[0], gp[1], gp[2] + self.cfg.hover],
             Phase::Approach | Phase::Close => gp,
@@ -137,7 +135,6 @@ impl Controller for UkfCp {
         let target = [target[0], target[1], target[2].max(self.limits.area_low[2])];
         let err = [target[0] - o.tcp[0], target[1] - o.tcp[1], target[2] - o.tcp[2]];
         let norm = |e: &[f64; 3]| (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]).sqrt();
-        let yaw_err = wrap(yaw_t - tcp_yaw);
         self.phase = match self.phase {
             Phase::Track
                 if (err[0] * err[0] + err[1] * err[1]).sqrt() < self.cfg.align_xy
@@ -164,8 +161,7 @@ impl Controller for UkfCp {
             self.integral[k] = (self.integral[k] + err[k] * dt).clamp(-0.05, 0.05);
             v[k] = ff[k] + self.cfg.kp * err[k] + self.cfg.ki * self.integral[k] + self.cfg.kd * de[k];
         }
-        let w = (self.cfg.k_yaw * yaw_err + p.yaw_rate).clamp(-self.limits.robot_yaw_rate, self.limits.robot_yaw_rate);
-        self.yaw_cmd = Some((tcp_yaw + w * dt).clamp(-crate::JAW_YAW_LIMIT, crate::JAW_YAW_LIMIT));
+        let w = self.jaw.rate(yaw_err, p.yaw_rate, self.cfg.k_yaw, &self.limits);
         let open = matches!(self.phase, Phase::Track | Phase::Approach);
         self.limits.action(v, w, o.obj_yaw, open)
     }
@@ -174,6 +170,7 @@ impl Controller for UkfCp {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::ukf::wrap;
 
     /// A point-mass robot that follows the action exactly, and an object on a line.
     #[test]
