@@ -3,8 +3,9 @@
     python -m jax_env.profile --batch 4096
 
 Prints one JSON object: seconds per control step of bare physics (10 MJX steps), physics
-without sensors, with fewer solver iterations, with per-environment object models, and the
-game logic before (controls, IK, movers) and after (observations, rewards, auto-reset) physics.
+without sensors, with fewer solver iterations, the environment's own physics step (with the
+per-environment object), and the game logic before (controls, IK, movers) and after
+(observations, rewards, auto-reset) physics.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import jax
 import jax.numpy as jnp
 import mujoco
 
-from . import objects, scene
+from . import scene
 from .config import EnvConfig
 from .env import Env
 
@@ -30,22 +31,18 @@ def _time(f: Callable[[Any], Any], x: Any, reps: int = 3) -> dict[str, float]:
     t = time.perf_counter()
     for _ in range(reps):
         jax.block_until_ready(f(x))
-    return {"compile_s": compile_s, "seconds": (time.perf_counter() - t) / reps, }
+    return {"compile_s": compile_s, "seconds": (time.perf_counter() - t) / reps}
 
 
-def _physics(m: mujoco.MjModel, batch: int, substeps: int, fields: dict | None = None):
+def _physics(m: mujoco.MjModel, batch: int, substeps: int):
+    """Bare MJX steps of one model (no per-environment object), for comparison."""
     from mujoco import mjx
 
     mx = mjx.put_model(m)
     d = jax.vmap(lambda _: mjx.make_data(mx))(jnp.arange(batch))
-    ids = jnp.arange(batch) % len(objects.OBJECTS)
-
-    def one(x, i):
-        mm = mx if fields is None else mx.tree_replace({k: v[i] for k, v in fields.items()})
-        return mjx.step(mm, x)
 
     def run(d):
-        return jax.lax.scan(lambda d, _: (jax.vmap(one)(d, ids), ()), d, None, length=substeps)[0]
+        return jax.lax.scan(lambda d, _: (jax.vmap(lambda x: mjx.step(mx, x))(d), ()), d, None, length=substeps)[0]
 
     return jax.jit(run), d
 
@@ -65,18 +62,16 @@ def profile(batch: int) -> dict[str, dict[str, float]]:
     spec.option.iterations, spec.option.ls_iterations = 2, 4
     f, d = _physics(spec.compile(), batch, cfg.substeps)
     out["physics_iter2_ls4"] = _time(f, d)
-    tabs = objects.build_tables(objects.compile_object_models(scene.SCENE_XML))
-    fields = {k: jnp.asarray(getattr(tabs, k), jnp.float32)
-              for k in ("geom_size", "geom_pos", "body_mass", "body_inertia", "body_ipos")}
-    f, d = _physics(m, batch, cfg.substeps, fields)
-    out["physics_per_env_object"] = _time(f, d)
     env = Env(cfg, backend="mjx")
     s = env.reset(jax.random.key(0), batch=batch)
     a = jnp.zeros((batch, 5))
     pre = jax.jit(lambda g: env._pre(g, a, None, scripted=True))
     out["game_pre"] = _time(pre, s.game)
     gm, ctrl = pre(s.game)
-    res = jax.jit(jax.vmap(env.backend.step_one))(s.phys, ctrl, gm.obj_id)
+    # the environment's own physics step: per-environment object, sensors over the substeps
+    step = jax.jit(jax.vmap(env.backend.step_one))
+    out["physics_env_backend"] = _time(lambda p: step(p, ctrl, gm.obj_id), s.phys)
+    res = step(s.phys, ctrl, gm.obj_id)
     post = jax.jit(env._post)
     out["game_post"] = _time(lambda g: post(g, *res[1:]), gm)
     return out
