@@ -93,6 +93,24 @@ fn time_batch<C: Controller>(mut ctrls: Vec<C>, steps: usize, l: &Limits) -> (Ve
     (per, ctrls)
 }
 
+/// One result row: per-env-step times and, for DGRMA, the solve times.
+fn row(method: &str, batch: usize, steps: usize, per: &mut [f64], solves: Option<&mut [f64]>) -> BaselineBench {
+    let (clarabel_median_us, clarabel_p99_us) = match solves {
+        Some(s) => (Some(percentile(s, 0.5)), Some(percentile(s, 0.99))),
+        None => (None, None),
+    };
+    BaselineBench {
+        method: method.into(),
+        batch,
+        threads: rayon::current_num_threads(),
+        steps,
+        median_us_per_env_step: percentile(per, 0.5),
+        p99_us_per_env_step: percentile(per, 0.99),
+        clarabel_median_us,
+        clarabel_p99_us,
+    }
+}
+
 pub fn run(batches: &[usize], steps: usize) -> Vec<BaselineBench> {
     let l = Limits::default();
     let shapes = vec![vec![Shape { kind: "box".into(), pos: [0.0; 3], half: [0.0485, 0.025, 0.041] }]];
@@ -102,35 +120,16 @@ pub fn run(batches: &[usize], steps: usize) -> Vec<BaselineBench> {
         reach: ReachabilityMap::compute(Grid::default()),
         lstm: None,
     });
-    let threads = rayon::current_num_threads();
     let mut out = Vec::new();
     for &n in batches {
         let ukf: Vec<UkfCp> = (0..n).map(|_| UkfCp::new(UkfCpConfig::default(), l, grasps.clone())).collect();
         let (mut per, _) = time_batch(ukf, steps, &l);
-        out.push(BaselineBench {
-            method: "ukf_cp".into(),
-            batch: n,
-            threads,
-            steps,
-            median_us_per_env_step: percentile(&mut per, 0.5),
-            p99_us_per_env_step: percentile(&mut per, 0.99),
-            clarabel_median_us: None,
-            clarabel_p99_us: None,
-        });
+        out.push(row("ukf_cp", n, steps, &mut per, None));
         let dg: Vec<Dgrma> = (0..n).map(|_| Dgrma::new(DgrmaConfig::default(), l, Arc::clone(&plan))).collect();
         let (mut per, ctrls) = time_batch(dg, steps, &l);
         // each controller's mean solve time over its run
         let mut solves: Vec<f64> = ctrls.iter().map(|c| c.solve_s_total * 1e6 / c.solves.max(1) as f64).collect();
-        out.push(BaselineBench {
-            method: "dgrma".into(),
-            batch: n,
-            threads,
-            steps,
-            median_us_per_env_step: percentile(&mut per, 0.5),
-            p99_us_per_env_step: percentile(&mut per, 0.99),
-            clarabel_median_us: Some(percentile(&mut solves, 0.5)),
-            clarabel_p99_us: Some(percentile(&mut solves, 0.99)),
-        });
+        out.push(row("dgrma", n, steps, &mut per, Some(&mut solves)));
     }
     out
 }
