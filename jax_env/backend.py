@@ -81,9 +81,7 @@ class Backend:
         n = len(objects_)
         if not (len(patterns) == len(ratio_lo) == len(ratio_hi) == n) or n == 0:
             raise ValueError("reset needs one object, pattern and speed interval per slot")
-        cells = self.env.cells(n).replace(
-            obj=jnp.asarray(objects_, jnp.int32), pattern=jnp.asarray(patterns, jnp.int32),
-            ratio_lo=jnp.asarray(ratio_lo, jnp.float32), ratio_hi=jnp.asarray(ratio_hi, jnp.float32))
+        cells = self.env.cells(n, obj=list(objects_), pattern=list(patterns), ratio=(ratio_lo, ratio_hi))
         self.state = self.env.reset(jax.random.key(seed), cells=cells)
         return np.asarray(self._rows(self.state.game), np.float64).tolist()
 

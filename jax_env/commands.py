@@ -57,7 +57,7 @@ def env_check(backend: str = "auto", objects: str = "all", patterns: list[str] |
     obj = jnp.asarray([o for o, _ in rows_spec], jnp.int32)
     pat = jnp.asarray([movers.PATTERN_ID["line" if p == "still" else p] for _, p in rows_spec], jnp.int32)
     r = jnp.asarray([0.0 if p == "still" else speed_ratio for _, p in rows_spec], jnp.float32)
-    cells = env.cells(n).replace(obj=obj, pattern=pat, ratio_lo=r, ratio_hi=r)
+    cells = env.cells(n, obj=obj, pattern=pat, ratio=(r, r))
     res = oracle.run_episodes(env, jax.random.key(seed), cells)
     rows = [{"object": objmod.NAMES[o], "pattern": p, "speed_ratio": 0.0 if p == "still" else speed_ratio,
              "success": bool(res["success"][i]), "steps": int(res["length"][i]), "fell": bool(res["fell"][i])}
