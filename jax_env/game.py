@@ -16,7 +16,7 @@ from flax import struct
 
 from . import movers
 from .config import EnvConfig
-from .scene import Chain, Layout, PLATE_BASE, quat_to_mat, rot_z
+from .scene import CONTACT_SENSORS, Chain, Layout, PLATE_BASE, quat_to_mat, rot_z
 
 OBS_ROBOT = 37   # tcp pos (3) + rot6d (6) + 9 keypoints in the TCP frame (27) + jaw opening (1)
 OBS_MOVER = 40   # tcp pose in the plate frame (9) + 9 keypoints in the plate frame (27) + plate pose (4)
@@ -50,8 +50,8 @@ class Game:
     """The per-environment game state (everything but the physics state)."""
     qpos: jax.Array
     qvel: jax.Array
-    contact_any: jax.Array   # [9] robot-object contact at any substep of the last control step
-    contact_last: jax.Array  # [9] ... at the last substep
+    contact_any: jax.Array   # [len(CONTACT_SENSORS)] robot-object contact at any substep of the last control step
+    contact_last: jax.Array  # [len(CONTACT_SENSORS)] ... at the last substep
     obj_id: jax.Array
     ratio: jax.Array         # this episode's speed ratio
     t: jax.Array             # control steps taken in this episode
@@ -284,10 +284,11 @@ def reset(st: Statics, key: jax.Array, cell: Cell, n_objects: jax.Array,
     qpos = qpos.at[lay.obj_quat].set(jnp.array([jnp.cos(oyaw / 2), 0.0, 0.0, jnp.sin(oyaw / 2)]))
     obs_r, obs_m, geo = observe(st, qpos, obj)
     f = jnp.asarray(False)
-    z = jnp.asarray(0.0)
+    z = jnp.zeros((), jnp.float32)  # strongly typed, as after a step (no recompilation)
     return Game(
-        qpos=qpos, qvel=jnp.zeros(lay.nv), contact_any=jnp.zeros(9, bool), contact_last=jnp.zeros(9, bool),
-        obj_id=obj, ratio=ratio, t=jnp.asarray(0, jnp.int32), cmd_pos=geo["tcp"], cmd_yaw=jnp.asarray(0.0),
-        q_ik=st.q_home, grip=jnp.asarray(1.0), obj_z0=z0, mover=mst, cell=cell, key=key,
+        qpos=qpos, qvel=jnp.zeros(lay.nv), contact_any=jnp.zeros(len(CONTACT_SENSORS), bool),
+        contact_last=jnp.zeros(len(CONTACT_SENSORS), bool),
+        obj_id=obj, ratio=ratio, t=jnp.asarray(0, jnp.int32), cmd_pos=geo["tcp"], cmd_yaw=z,
+        q_ik=st.q_home, grip=jnp.ones((), jnp.float32), obj_z0=z0, mover=mst, cell=cell, key=key,
         obs_robot=obs_r, obs_mover=obs_m, reward_robot=z, reward_mover=z, terminated=f, truncated=f,
         success=f, fell=f, collided=f, in_box=f, d12=z)

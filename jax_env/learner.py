@@ -125,7 +125,8 @@ def _reset(carry: Any, done: jax.Array) -> Any:
 def init(key: jax.Array, cfg: LearnerConfig, obs_dim: int, act_dim: int, learning_rate: Any = None) -> LearnerState:
     net = Network(act_dim=act_dim, cfg=cfg)
     params = net.init(key, init_carry(cfg, obs_dim, 1), jnp.zeros((1, obs_dim)))["params"]
-    lr = cfg.learning_rate if learning_rate is None else learning_rate
+    # a strongly typed array, so the state's types never change under jit (no recompilation)
+    lr = jnp.asarray(cfg.learning_rate if learning_rate is None else learning_rate, jnp.float32)
     # the learning rate is a hyperparameter of the optimiser state, so the orchestrator's
     # schedule can set it between updates without recompiling
     opt = optax.chain(optax.clip_by_global_norm(cfg.max_grad_norm),

@@ -22,8 +22,8 @@ ARM_BODIES = ("link1", "link2", "link3", "link4", "link5", "link6", "link7", "ha
 # Home posture: the tool centre point above the middle of the mover area, pointing down.
 Q_HOME = np.array([0.0, 0.25, 0.0, -2.3, 0.0, 2.55, np.pi / 4])
 PLATE_BASE = np.array([0.4, 0.0])            # plate joint origin in the world (x, y)
-CONTACT_SENSORS = ("c_lf_pad", "c_rf_pad", "c_lf", "c_rf", "c_hand",
-                   "c_link7", "c_link6", "c_link5", "c_link5b")
+# robot-object contact sensors, finger pads first (a grasp is both pads in contact)
+CONTACT_SENSORS = ("c_lf_pad", "c_rf_pad", "c_hand", "c_link7", "c_link6", "c_link5")
 
 
 class Layout:

@@ -1,8 +1,9 @@
 """Batched adversarial self-play on the device: both agents act in the MJX game for `T` steps
 inside one `lax.scan`, giving each agent its segment of experience (`learner.Segment`).
 
-The mover is either a learner (adversarial phase, finetuning against pool members) or the
-scripted movers of each slot (`mover=None`: vanilla RL, the w/o-ADV ablation, evaluation).
+The mover is either a learner (adversarial phase), a frozen pool member (finetuning, optionally
+with SPEC §2's per-episode observation delay/hold and action repeat, `Augment`), or the scripted
+movers of each slot (`mover=None`: vanilla RL, the w/o-ADV ablation, evaluation).
 """
 
 from __future__ import annotations
@@ -18,43 +19,104 @@ from .env import Env, State
 
 
 @struct.dataclass
+class Augment:
+    """Per-episode perturbation of a frozen mover (finetuning): it sees the observation of
+    `delay` steps ago, refreshed only every `hold` steps, and repeats each action `repeat` steps."""
+    delay: jax.Array          # [B] int in [0, D]
+    hold: jax.Array           # [B] int in [1, K]
+    repeat: jax.Array         # [B] int in [1, R]
+    buf: jax.Array            # [B, D + 1, obs] recent observations, newest first
+    seen: jax.Array           # [B, obs] the observation the mover acts on
+    action: jax.Array         # [B, 3] the action being repeated
+    t: jax.Array              # [B] steps into the episode
+    limits: tuple[int, int, int] = struct.field(pytree_node=False, default=(0, 1, 1))
+
+
+@struct.dataclass
 class Carry:
     env: State
     robot: Any                # robot network carry [B, ...]
     mover: Any                # mover network carry (None when scripted)
     done_prev: jax.Array      # [B] the current observation starts an episode
+    ret_robot: jax.Array      # [B] return of the running episode so far
+    ret_mover: jax.Array
+    aug: Augment | None = None
 
 
-def init_carry(env_state: State, robot: learner.LearnerState, mover: learner.LearnerState | None) -> Carry:
+def init_augment(batch: int, obs_dim: int, max_delay: int, max_hold: int, max_repeat: int) -> Augment:
+    z = jnp.zeros(batch, jnp.int32)
+    return Augment(delay=z, hold=z + 1, repeat=z + 1, buf=jnp.zeros((batch, max_delay + 1, obs_dim)),
+                   seen=jnp.zeros((batch, obs_dim)), action=jnp.zeros((batch, 3)), t=z,
+                   limits=(max_delay, max_hold, max_repeat))
+
+
+def init_carry(env_state: State, robot: learner.LearnerState, mover: learner.LearnerState | None,
+               augment: tuple[int, int, int] | None = None) -> Carry:
     B = env_state.game.t.shape[0]
     g = env_state.game
+    z = jnp.zeros(B)
+    aug = None if augment is None else init_augment(B, g.obs_mover.shape[-1], *augment)
     return Carry(env=env_state, robot=learner.init_carry(robot.cfg, g.obs_robot.shape[-1], B),
                  mover=None if mover is None else learner.init_carry(mover.cfg, g.obs_mover.shape[-1], B),
-                 done_prev=jnp.ones(B, bool))
+                 done_prev=jnp.ones(B, bool), ret_robot=z, ret_mover=z, aug=aug)
+
+
+def _perceive(a: Augment, obs: jax.Array, start: jax.Array, key: jax.Array) -> Augment:
+    """New episode: draw delay/hold/repeat; then push `obs` and pick what the mover sees."""
+    D, K, R = a.limits
+    B = obs.shape[0]
+    kd, kh, kr = jax.random.split(key, 3)
+    draw = lambda k, lo, hi: jax.random.randint(k, (B,), lo, hi + 1)
+    s = start
+    delay = jnp.where(s, draw(kd, 0, D), a.delay)
+    hold = jnp.where(s, draw(kh, 1, K), a.hold)
+    repeat = jnp.where(s, draw(kr, 1, R), a.repeat)
+    t = jnp.where(s, 0, a.t)
+    old = jnp.where(s[:, None, None], obs[:, None, :], a.buf)
+    buf = jnp.concatenate([obs[:, None, :], old[:, :-1]], axis=1)
+    delayed = jnp.take_along_axis(buf, delay[:, None, None], axis=1)[:, 0]
+    seen = jnp.where(((t % hold) == 0)[:, None], delayed, a.seen)
+    return a.replace(delay=delay, hold=hold, repeat=repeat, buf=buf, seen=seen, t=t)
 
 
 def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry,
-            key: jax.Array, steps: int) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
-    """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend)."""
+            key: jax.Array, steps: int, train_mover: bool = True
+            ) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
+    """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend).
+    `train_mover=False` (a frozen mover) skips the mover's segment."""
     if env.backend.name != "mjx":
         raise ValueError("self-play rollouts run on the MJX backend (inside lax.scan)")
 
     def step(c: Carry, k):
-        k_r, k_m = jax.random.split(k)
+        k_r, k_m, k_a = jax.random.split(k, 3)
         g = c.env.game
         rc, ro = learner.act(robot, c.robot, g.obs_robot, c.done_prev, k_r)
+        aug = c.aug
         if mover is None:
             mc, mo, a_m = None, None, None
         else:
-            mc, mo = learner.act(mover, c.mover, g.obs_mover, c.done_prev, k_m)
+            obs_m = g.obs_mover
+            if aug is not None:
+                aug = _perceive(aug, obs_m, c.done_prev, k_a)
+                obs_m = aug.seen
+            mc, mo = learner.act(mover, c.mover, obs_m, c.done_prev, k_m)
             a_m = mo["action"]
+            if aug is not None:
+                a_m = jnp.where(((aug.t % aug.repeat) == 0)[:, None], a_m, aug.action)
+                aug = aug.replace(action=a_m, t=aug.t + 1)
         s = env._step_mjx(c.env, ro["action"], a_m, scripted=mover is None)
         ng = s.game
         done = ng.terminated | ng.truncated
-        out = {"obs_r": g.obs_robot, "obs_m": g.obs_mover, "done_prev": c.done_prev, "robot": ro, "mover": mo,
+        ret_r = c.ret_robot + ng.reward_robot
+        ret_m = c.ret_mover + ng.reward_mover
+        out = {"obs_r": g.obs_robot, "obs_m": g.obs_mover, "done_prev": c.done_prev, "robot": ro,
+               "mover": mo if train_mover else None,
                "r_r": ng.reward_robot, "r_m": ng.reward_mover, "term": ng.terminated, "trunc": ng.truncated,
-               "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0)}
-        return Carry(env=s, robot=rc, mover=mc, done_prev=done), out
+               "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0),
+               "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0)}
+        nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
+                   ret_mover=jnp.where(done, 0.0, ret_m), aug=aug)
+        return nc, out
 
     c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
     k_b = jax.random.fold_in(key, 1)
@@ -63,13 +125,39 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
                             value=o["robot"]["value"], reward=o["r_r"], terminated=o["term"], truncated=o["trunc"],
                             carry0=c.robot, bootstrap=rb["value"])
     seg_m = None
-    if mover is not None:
+    if mover is not None and train_mover:
         _, mb = learner.act(mover, c_end.mover, c_end.env.game.obs_mover, c_end.done_prev, k_b)
         seg_m = learner.Segment(obs=o["obs_m"], done_prev=o["done_prev"], raw=o["mover"]["raw"],
                                 logp=o["mover"]["logp"], value=o["mover"]["value"], reward=o["r_m"],
                                 terminated=o["term"], truncated=o["trunc"], carry0=c.mover, bootstrap=mb["value"])
-    episodes = jnp.maximum(o["done"].sum(), 1)
-    stats = {"episodes": o["done"].sum(), "success_rate": o["success"].sum() / episodes,
+    n_done = o["done"].sum()
+    episodes = jnp.maximum(n_done, 1)
+    stats = {"episodes": n_done, "success_rate": o["success"].sum() / episodes,
              "episode_length": o["length"].sum() / episodes,
+             "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
              "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean()}
     return c_end, seg_r, seg_m, stats
+
+
+def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int) -> dict[str, jax.Array]:
+    """The first episode of every slot with the deterministic robot policy against the slots'
+    scripted movers: success, length, collision and fall-off per slot (jit with `steps` static)."""
+    B = s.game.t.shape[0]
+    carry0 = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], B)
+    f = jnp.zeros(B, bool)
+    init = (s, carry0, jnp.ones(B, bool), f, f, jnp.zeros(B, jnp.int32), f, f)
+
+    def step(c, k):
+        s, rc, done_prev, finished, success, length, coll, fell = c
+        rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
+        s = env._step_mjx(s, ro["action"], None, scripted=True)
+        g = s.game
+        done = g.terminated | g.truncated
+        live = ~finished
+        first = live & done
+        return (s, rc, done, finished | done, success | (first & g.success), jnp.where(first, s.final_t, length),
+                coll | (live & g.collided), fell | (first & g.fell)), ()
+
+    (s, _, _, finished, success, length, coll, fell), _ = jax.lax.scan(step, init, jax.random.split(key, steps))
+    return {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
+            "collided": coll, "fell": fell}

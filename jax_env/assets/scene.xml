@@ -4,9 +4,10 @@
   object whose geoms are resized per episode (see jax_env/objects.py).
 
   Collision masks (contype/conaffinity bits):
-    1 = object, 2 = environment (plate, floor), 4 = robot parts that can touch the object.
+    1 = object, 2 = environment (the plate; the floor is visual only), 4 = robot parts that can
+    touch the object (finger pads with friction, the rest frictionless).
   Object collides with environment and robot; robot geoms collide with the object only;
-  plate and floor never collide with each other; arm links 0-4 carry visual geometry only.
+  the plate never collides with the robot; arm links 0-4 carry visual geometry only.
 -->
 <mujoco model="grasparl_panda_plate">
   <compiler angle="radian" autolimits="true"/>
@@ -22,7 +23,9 @@
         <geom contype="0" conaffinity="0" group="2" rgba="0.95 0.95 0.95 1"/>
       </default>
       <default class="link_collision">
-        <geom contype="4" conaffinity="1" group="3" rgba="0.9 0.9 0.9 1" friction="0.8 0.005 0.0001"/>
+        <!-- frictionless (condim 1, taking priority over the object's condim 3): these contacts only
+             block and flag collisions, so one constraint row each instead of four -->
+        <geom contype="4" conaffinity="1" group="3" rgba="0.9 0.9 0.9 1" condim="1" priority="1"/>
       </default>
       <default class="pad">
         <geom type="box" contype="4" conaffinity="1" group="3" rgba="0.2 0.2 0.2 1"
@@ -36,7 +39,8 @@
 
   <worldbody>
     <light pos="0.5 0 1.5" dir="0 0 -1" directional="true"/>
-    <geom name="floor" type="plane" pos="0 0 -0.2" size="2 2 0.05" contype="2" conaffinity="1" rgba="0.3 0.35 0.4 1"/>
+    <!-- visual only: an object below the plate has fallen and ends the episode, so it needs no floor -->
+    <geom name="floor" type="plane" pos="0 0 -0.2" size="2 2 0.05" contype="0" conaffinity="0" rgba="0.3 0.35 0.4 1"/>
 
     <!-- Franka Panda, base at the world origin; kinematics and inertials from Franka's published
          parameters (as in MuJoCo Menagerie's panda). -->
@@ -69,7 +73,6 @@
                           fullinertia="3.5549e-2 2.9474e-2 8.627e-3 -2.117e-3 -4.037e-3 2.29e-4"/>
                 <joint name="joint5" axis="0 0 1" range="-2.8973 2.8973"/>
                 <geom name="link5_c" class="link_collision" type="capsule" fromto="0 0 -0.26 0 0 -0.09" size="0.055"/>
-                <geom name="link5_c2" class="link_collision" type="capsule" fromto="0 0.08 -0.13 0 0.08 -0.05" size="0.045"/>
                 <body name="link6" quat="1 1 0 0" gravcomp="1">
                   <inertial mass="1.666555" pos="6.0149e-2 -1.4117e-2 -1.0517e-2"
                             fullinertia="1.964e-3 4.354e-3 5.433e-3 1.09e-4 -1.158e-3 3.41e-4"/>
@@ -88,13 +91,11 @@
                       <body name="left_finger" pos="0 0 0.0584" gravcomp="1">
                         <inertial mass="0.015" pos="0 0 0" diaginertia="2.375e-6 2.375e-6 7.5e-7"/>
                         <joint name="finger_left" type="slide" axis="0 1 0" range="0 0.04" armature="0.1" damping="5"/>
-                        <geom name="lf_c" class="link_collision" type="box" pos="0 0.012 0.016" size="0.0095 0.008 0.016"/>
                         <geom name="lf_pad" class="pad" pos="0 0.005 0.045" size="0.0095 0.005 0.0125"/>
                       </body>
                       <body name="right_finger" pos="0 0 0.0584" quat="0 0 0 1" gravcomp="1">
                         <inertial mass="0.015" pos="0 0 0" diaginertia="2.375e-6 2.375e-6 7.5e-7"/>
                         <joint name="finger_right" type="slide" axis="0 1 0" range="0 0.04" armature="0.1" damping="5"/>
-                        <geom name="rf_c" class="link_collision" type="box" pos="0 0.012 0.016" size="0.0095 0.008 0.016"/>
                         <geom name="rf_pad" class="pad" pos="0 0.005 0.045" size="0.0095 0.005 0.0125"/>
                       </body>
                     </body>
@@ -151,12 +152,9 @@
     <!-- Robot-object contacts, one per robot collision geom (the object is its only partner). -->
     <contact name="c_lf_pad" geom1="lf_pad" data="found" reduce="mindist"/>
     <contact name="c_rf_pad" geom1="rf_pad" data="found" reduce="mindist"/>
-    <contact name="c_lf" geom1="lf_c" data="found" reduce="mindist"/>
-    <contact name="c_rf" geom1="rf_c" data="found" reduce="mindist"/>
     <contact name="c_hand" geom1="hand_c" data="found" reduce="mindist"/>
     <contact name="c_link7" geom1="link7_c" data="found" reduce="mindist"/>
     <contact name="c_link6" geom1="link6_c" data="found" reduce="mindist"/>
     <contact name="c_link5" geom1="link5_c" data="found" reduce="mindist"/>
-    <contact name="c_link5b" geom1="link5_c2" data="found" reduce="mindist"/>
   </sensor>
 </mujoco>

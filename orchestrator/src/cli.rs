@@ -35,6 +35,50 @@ pub enum Command {
     TrainPredictor(TrainPredictorArgs),
     /// The main job on the embedded defaults (what `make demo` runs).
     Demo(DemoArgs),
+    /// Adversarial self-play training: train, select the best robot, finetune against the pool.
+    Train(TrainCliArgs),
+    /// Inspect a run's model pool.
+    Pool {
+        #[command(subcommand)]
+        what: PoolCommand,
+    },
+}
+
+#[derive(Args, Debug)]
+pub struct TrainCliArgs {
+    /// Training config (configs/grasparl.toml, vanilla_rl.toml, no_adv.toml, ...).
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    /// Run folder (checkpoints, pool, metrics, policies).
+    #[arg(long, default_value = "runs/grasparl")]
+    pub out: std::path::PathBuf,
+    /// Continue the run in --out from its last checkpoint.
+    #[arg(long)]
+    pub resume: bool,
+    /// Train N independent seeds together (vmapped on one device), each with its own pool.
+    #[arg(long, conflicts_with = "population")]
+    pub seeds: Option<u32>,
+    /// Population-based finetuning: N robot seeds share one pool; the best is kept.
+    #[arg(long)]
+    pub population: Option<u32>,
+    /// Stop cleanly (with a checkpoint) after this many minutes; continue with --resume.
+    #[arg(long)]
+    pub max_minutes: Option<f64>,
+    /// No progress bar or log lines (the summary is still printed).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum PoolCommand {
+    /// Members of each pool of a run: id, env steps, iteration, seed, win rate, games.
+    List {
+        /// The run folder.
+        run: std::path::PathBuf,
+    },
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
@@ -434,7 +478,45 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
         }
         Command::Figure { what: FigureCommand::Patterns(a) } => figure_patterns(py, &a),
         Command::Demo(a) => demo(py, &a),
+        Command::Train(a) => train_cmd(py, &a),
+        Command::Pool { what: PoolCommand::List { run } } => {
+            print!("{}", crate::train::pool_list(&run)?);
+            Ok(0)
+        }
     }
+}
+
+fn train_cmd(py: Python<'_>, a: &TrainCliArgs) -> Result<i32> {
+    if a.seeds == Some(0) || a.population == Some(0) {
+        bail!("--seeds and --population must be positive");
+    }
+    if a.max_minutes.is_some_and(|m| m.is_nan() || m <= 0.0) {
+        bail!("--max-minutes must be positive");
+    }
+    let args = crate::train::TrainArgs {
+        config: a.config.clone(),
+        out: a.out.clone(),
+        resume: a.resume,
+        seeds: a.seeds,
+        population: a.population,
+        max_minutes: a.max_minutes,
+        quiet: a.quiet,
+    };
+    let s = crate::train::train(py, &args)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&s)?);
+    } else {
+        let state = if s.finished { "finished" } else { "stopped (continue with --resume)" };
+        println!(
+            "{}: {state} in phase {:?} after {} env steps, {:.0} s on {}",
+            s.out, s.phase, s.env_steps, s.wall_s, s.device
+        );
+        if !s.final_success_rate.is_empty() {
+            let sr: Vec<String> = s.final_success_rate.iter().map(|x| format!("{x:.2}")).collect();
+            println!("selection-pattern success rate per seed: [{}]", sr.join(", "));
+        }
+    }
+    Ok(0)
 }
 
 #[cfg(test)]

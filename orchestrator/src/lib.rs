@@ -8,8 +8,13 @@ pub mod backend;
 pub mod baseline;
 pub mod bench;
 pub mod bridge;
+pub mod checkpoint;
 pub mod cli;
+pub mod pool;
 pub mod report;
+pub mod train;
+pub mod train_config;
+pub mod trainer;
 
 use pyo3::prelude::*;
 

@@ -1,0 +1,329 @@
+"""The training backend the Rust orchestrator drives (`orchestrator/src/train.rs`): batched
+self-play of `seeds` independent robot/mover pairs on the device, one call per iteration.
+
+Rust owns the loop, the phases, the schedules (γ1, learning rates), the model pool, the
+checkpoints and the metrics; this object owns the device state and does the numerical work.
+Everything crossing the boundary is plain: numbers, lists, JSON strings, and parameter maps as
+lists of `(name, dtype, shape, bytes)` (one map per seed).
+
+    t = Trainer(json.dumps({"batch": 4096, "unroll": 32, "seeds": 3, ...}))
+    t.start("adversarial")                      # or "scripted", "finetune"; resets the envs
+    m = t.iterate(it, gamma_robot, gamma_mover, lr_robot, lr_mover)   # JSON metrics per seed
+    maps = t.get_state("robot")                 # full learner state per seed (params, Adam, norm)
+    t.set_state("robot", maps); t.set_opponents(mover_policy_maps)
+    r = t.evaluate(robot_policy_maps, objects, patterns, ratio_lo, ratio_hi, seed)
+
+Seeds are vmapped: every array of the learner and environment state has a leading seed axis.
+Iteration keys are `fold_in(seed, phase, iteration)`, so a resumed run draws the same keys.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import time
+from typing import Any, Sequence
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from . import learner, selfplay
+from .commands import device_name
+from .config import EnvConfig, PATTERNS, TRAIN_PATTERNS
+from .env import Env
+from .learner import LearnerConfig, LearnerState
+
+TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment"}
+PHASES = ("adversarial", "scripted", "finetune")
+POLICY_PREFIXES = ("params/", "norm/")
+Map = list[tuple[str, str, list[int], bytes]]
+
+
+def _key_name(k: Any) -> str:
+    for attr in ("name", "key", "idx"):
+        if hasattr(k, attr):
+            return str(getattr(k, attr))
+    return str(k)
+
+
+def flatten(st: LearnerState) -> dict[str, jax.Array]:
+    """A learner state as a flat name -> array map: `params/...`, `opt/...`, `norm/...`, `step`."""
+    tree = {"params": st.params, "opt": st.opt_state, "norm": st.norm, "step": st.step}
+    leaves = jax.tree_util.tree_flatten_with_path(tree)[0]
+    return {"/".join(_key_name(k) for k in path): leaf for path, leaf in leaves}
+
+
+def unflatten(template: LearnerState, flat: dict[str, Any], prefixes: Sequence[str] | None = None) -> LearnerState:
+    """Loads `flat` into `template` (names, shapes and dtypes must match). With `prefixes`, only
+    the names that start with one of them are loaded (e.g. a policy: params and norm)."""
+    tree = {"params": template.params, "opt": template.opt_state, "norm": template.norm, "step": template.step}
+    leaves, treedef = jax.tree_util.tree_flatten_with_path(tree)
+    names = ["/".join(_key_name(k) for k in path) for path, _ in leaves]
+    wanted = [n for n in names if prefixes is None or n.startswith(tuple(prefixes))]
+    missing = [n for n in wanted if n not in flat]
+    if missing:
+        raise ValueError(f"parameter map lacks {len(missing)} entries, e.g. {missing[0]!r}")
+    extra = sorted(set(flat) - set(names))
+    if extra:
+        raise ValueError(f"parameter map has unexpected entries, e.g. {extra[0]!r}")
+    new = []
+    for name, (_, leaf) in zip(names, leaves):
+        if name not in wanted:
+            new.append(leaf)
+            continue
+        arr, leaf = np.asarray(flat[name]), jnp.asarray(leaf)
+        if arr.shape != leaf.shape:
+            raise ValueError(f"parameter {name!r} has shape {arr.shape}, expected {tuple(leaf.shape)}")
+        new.append(jnp.asarray(arr, leaf.dtype))
+    t = jax.tree_util.tree_unflatten(treedef, new)
+    return template.replace(params=t["params"], opt_state=t["opt"], norm=t["norm"], step=t["step"])
+
+
+def to_map(flat: dict[str, Any], prefixes: Sequence[str] | None = None) -> Map:
+    out = []
+    for name, a in flat.items():
+        if prefixes is not None and not name.startswith(tuple(prefixes)):
+            continue
+        a = np.asarray(a)
+        dt = {"float32": "F32", "int32": "I32"}.get(a.dtype.name)
+        if dt is None:
+            a, dt = a.astype(np.float32), "F32"
+        out.append((name, dt, list(a.shape), np.ascontiguousarray(a).astype(a.dtype.newbyteorder("<")).tobytes()))
+    return out
+
+
+def from_map(m: Map) -> dict[str, np.ndarray]:
+    out = {}
+    for name, dt, shape, data in m:
+        dtype = {"F32": "<f4", "I32": "<i4"}.get(dt)
+        if dtype is None:
+            raise ValueError(f"parameter {name!r}: unsupported dtype {dt}")
+        a = np.frombuffer(data, dtype)
+        if a.size != int(np.prod(shape)):
+            raise ValueError(f"parameter {name!r}: {a.size} values for shape {shape}")
+        out[name] = a.reshape(shape)
+    return out
+
+
+def _stack(trees: list[Any]) -> Any:
+    return jax.tree.map(lambda *xs: jnp.stack(xs), *trees)
+
+
+def _index(tree: Any, i: int) -> Any:
+    return jax.tree.map(lambda x: x[i], tree)
+
+
+def _all_finite(tree: Any) -> jax.Array:
+    leaves = [jnp.all(jnp.isfinite(x)) for x in jax.tree.leaves(tree) if jnp.issubdtype(x.dtype, jnp.floating)]
+    return jnp.all(jnp.stack(leaves)) if leaves else jnp.asarray(True)
+
+
+def _compilation_cache() -> None:
+    """Keeps compiled programs on disk: a resumed run, or the next run of the same shapes, skips
+    the minutes of XLA compilation of the MJX step. On by default on accelerators; on CPUs only
+    where `GRASPARL_JAX_CACHE` names a folder (XLA:CPU's cache is tied to the host's features)."""
+    if jax.config.jax_compilation_cache_dir:
+        return
+    path = os.environ.get("GRASPARL_JAX_CACHE")
+    if not path and jax.default_backend() == "cpu":
+        return
+    path = path or os.path.join(os.path.expanduser("~"), ".cache", "grasparl", "jax")
+    jax.config.update("jax_compilation_cache_dir", path)
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)
+
+
+class Trainer:
+    def __init__(self, config_json: str = "{}"):
+        _compilation_cache()
+        cfg: dict[str, Any] = json.loads(config_json or "{}")
+        unknown = sorted(set(cfg) - TRAINER_KEYS)
+        if unknown:
+            raise ValueError(f"unknown trainer setting(s): {', '.join(unknown)}")
+        self.env_cfg = EnvConfig.from_dict(cfg.get("env"))
+        self.robot_cfg = LearnerConfig.from_dict(cfg.get("robot"))
+        self.mover_cfg = LearnerConfig.from_dict(cfg.get("mover"))
+        self.batch = int(cfg.get("batch", 64))
+        self.unroll = int(cfg.get("unroll", 32))
+        self.seeds = int(cfg.get("seeds", 1))
+        self.seed = int(cfg.get("seed", 0))
+        self.augment = tuple(int(x) for x in cfg.get("augment", (3, 3, 3)))
+        patterns = tuple(cfg.get("train_patterns", TRAIN_PATTERNS))
+        if self.batch < 1 or self.unroll < 1 or self.seeds < 1:
+            raise ValueError("batch, unroll and seeds must be positive")
+        if len(self.augment) != 3 or self.augment[0] < 0 or min(self.augment[1:]) < 1:
+            raise ValueError("augment is [max_delay >= 0, max_hold >= 1, max_repeat >= 1]")
+        self.env = Env(self.env_cfg, backend="mjx", patterns=patterns)
+        probe = self.env.reset(jax.random.key(0), batch=1).game
+        self.obs_robot, self.obs_mover = probe.obs_robot.shape[-1], probe.obs_mover.shape[-1]
+        base = jax.random.key(self.seed)
+        keys = jnp.stack([jax.random.fold_in(base, s) for s in range(self.seeds)])
+        self.keys = keys
+        self.robot = jax.vmap(lambda k: learner.init(jax.random.fold_in(k, 1), self.robot_cfg, self.obs_robot, 5))(keys)
+        self.mover = jax.vmap(lambda k: learner.init(jax.random.fold_in(k, 2), self.mover_cfg, self.obs_mover, 3))(keys)
+        self.opponent = self.mover   # the frozen mover of finetuning (set_opponents)
+        self.phase: str | None = None
+        self.carry: selfplay.Carry | None = None
+        self._iterate = jax.jit(self._iterate_all, static_argnames=("phase",))
+        self._evaluate = jax.jit(self._evaluate_all, static_argnames=("steps",))
+
+    # ------------------------------------------------------------------ what Rust asks once
+    def info(self) -> str:
+        count = lambda st: int(sum(np.prod(x.shape[1:]) for x in jax.tree.leaves(st.params)))
+        return json.dumps({"device": device_name(), "backend": "mjx", "seeds": self.seeds, "batch": self.batch,
+                           "unroll": self.unroll, "env_steps_per_iteration": self.seeds * self.batch * self.unroll,
+                           "obs_robot": self.obs_robot, "obs_mover": self.obs_mover,
+                           "robot_parameters": count(self.robot), "mover_parameters": count(self.mover),
+                           "max_steps": self.env_cfg.max_steps, "patterns": list(PATTERNS)})
+
+    # ------------------------------------------------------------------ phases and iterations
+    def start(self, phase: str, reset_seed: int = 0) -> None:
+        """Enters a phase: fresh environments (and network carries) for every seed."""
+        if phase not in PHASES:
+            raise ValueError(f"unknown phase {phase!r}; choose from {', '.join(PHASES)}")
+        S, B = self.seeds, self.batch
+        s = self.env.reset(jax.random.fold_in(jax.random.key(self.seed), 1000 + reset_seed), batch=S * B)
+        s = jax.tree.map(lambda x: x.reshape((S, B) + x.shape[1:]), s)
+        mover = {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[phase]
+        aug = self.augment if phase == "finetune" else None
+        self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug))(
+            s, self.robot, mover) if mover is not None else jax.vmap(lambda e, r: selfplay.init_carry(e, r, None))(
+            s, self.robot)
+        self.phase = phase
+
+    def _iterate_one(self, robot: LearnerState, mover: LearnerState | None, carry: selfplay.Carry, key: jax.Array,
+                     gamma_r, gamma_m, lr_r, lr_m, phase: str):
+        k_roll, k_r, k_m = jax.random.split(key, 3)
+        train_mover = phase == "adversarial"
+        robot = learner.set_learning_rate(robot, lr_r)
+        carry, seg_r, seg_m, stats = selfplay.rollout(self.env, robot, mover, carry, k_roll, self.unroll,
+                                                      train_mover=train_mover)
+        robot, m_r = learner.update(robot, seg_r, k_r, gamma_r)
+        metrics = {**stats, **{f"robot_{k}": v for k, v in m_r.items()}}
+        finite = _all_finite(robot.params) & _all_finite(m_r)
+        if train_mover:
+            mover = learner.set_learning_rate(mover, lr_m)
+            mover, m_m = learner.update(mover, seg_m, k_m, gamma_m)
+            metrics.update({f"mover_{k}": v for k, v in m_m.items()})
+            finite = finite & _all_finite(mover.params) & _all_finite(m_m)
+        metrics["finite"] = finite
+        return robot, mover, carry, metrics
+
+    def _iterate_all(self, robot, mover, carry, keys, gamma_r, gamma_m, lr_r, lr_m, phase: str):
+        f = lambda r, m, c, k: self._iterate_one(r, m, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
+        if mover is None:
+            r, _, c, m = jax.vmap(lambda r, c, k: f(r, None, c, k))(robot, carry, keys)
+            return r, None, c, m
+        return jax.vmap(f)(robot, mover, carry, keys)
+
+    def iterate(self, iteration: int, gamma_robot: float, gamma_mover: float, lr_robot: float,
+                lr_mover: float, attempt: int = 0) -> str:
+        """One rollout of `unroll` steps and one update per agent, for every seed. `attempt`
+        counts rollbacks, so a rolled-back iteration draws fresh keys."""
+        if self.phase is None or self.carry is None:
+            raise RuntimeError("iterate before start")
+        phase_id = PHASES.index(self.phase)
+        fold = lambda k: jax.random.fold_in(jax.random.fold_in(jax.random.fold_in(k, phase_id), iteration), attempt)
+        keys = jax.vmap(fold)(self.keys)
+        mover = {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[self.phase]
+        t0 = time.perf_counter()
+        robot, mover, carry, metrics = self._iterate(self.robot, mover, self.carry, keys, jnp.float32(gamma_robot),
+                                                     jnp.float32(gamma_mover), jnp.float32(lr_robot),
+                                                     jnp.float32(lr_mover), phase=self.phase)
+        metrics = jax.device_get(metrics)
+        seconds = time.perf_counter() - t0
+        self.robot, self.carry = robot, carry
+        if self.phase == "adversarial":
+            self.mover = mover
+        # JSON has no NaN: non-finite values travel as null
+        clean = lambda v: [x if np.isfinite(x) else None for x in np.asarray(v, float).reshape(-1).tolist()]
+        out = {k: clean(v) for k, v in metrics.items() if k != "finite"}
+        out["finite"] = np.asarray(metrics["finite"]).astype(bool).tolist()
+        out["seconds"] = seconds
+        return json.dumps(out)
+
+    # ------------------------------------------------------------------ parameters in and out
+    def _agent(self, agent: str) -> LearnerState:
+        if agent not in ("robot", "mover"):
+            raise ValueError(f"agent must be 'robot' or 'mover', got {agent!r}")
+        return self.robot if agent == "robot" else self.mover
+
+    def get_state(self, agent: str, part: str = "full") -> list[Map]:
+        """One map per seed: the full learner state (`full`) or the policy (`policy`: parameters
+        and observation statistics)."""
+        if part not in ("full", "policy"):
+            raise ValueError(f"part must be 'full' or 'policy', got {part!r}")
+        flat = jax.device_get(flatten(self._agent(agent)))
+        prefixes = POLICY_PREFIXES if part == "policy" else None
+        return [to_map({k: v[s] for k, v in flat.items()}, prefixes) for s in range(self.seeds)]
+
+    def _load(self, template: LearnerState, maps: Sequence[Map], part: str) -> LearnerState:
+        if len(maps) != self.seeds:
+            raise ValueError(f"{len(maps)} parameter maps for {self.seeds} seeds")
+        prefixes = POLICY_PREFIXES if part == "policy" else None
+        return _stack([unflatten(_index(template, s), from_map(m), prefixes) for s, m in enumerate(maps)])
+
+    def set_state(self, agent: str, maps: Sequence[Map], part: str = "full") -> None:
+        st = self._load(self._agent(agent), maps, part)
+        if agent == "robot":
+            self.robot = st
+        else:
+            self.mover = st
+
+    def set_opponents(self, maps: Sequence[Map]) -> None:
+        """The frozen mover policy each seed plays in finetuning (pool members)."""
+        self.opponent = self._load(self.mover, maps, "policy")
+        if self.phase == "finetune" and self.carry is not None:
+            B = self.batch
+            fresh = learner.init_carry(self.mover_cfg, self.obs_mover, B)
+            # a new opponent starts from a fresh recurrent state (its episodes restart too)
+            self.carry = self.carry.replace(mover=jax.tree.map(lambda x: jnp.broadcast_to(x, (self.seeds,) + x.shape),
+                                                               fresh))
+
+    def inject_nan(self) -> None:
+        """Fault injection for the rollback test: poisons the robot's parameters."""
+        self.robot = self.robot.replace(params=jax.tree.map(lambda x: x * jnp.nan, self.robot.params))
+
+    # ------------------------------------------------------------------ evaluation
+    def _evaluate_all(self, robot, cells, key, steps: int):
+        s = self.env.reset(key, cells=cells)
+        return jax.vmap(lambda r: selfplay.evaluate(self.env, r, s, jax.random.fold_in(key, 7), steps))(robot)
+
+    def evaluate(self, maps: Sequence[Map] | None, objects_: Sequence[int], patterns: Sequence[int],
+                 ratio_lo: Sequence[float], ratio_hi: Sequence[float], seed: int) -> str:
+        """First episodes of the given slots (object, pattern, speed interval) with each seed's
+        deterministic robot policy (`maps`, or the current robots when None), against scripted
+        movers. Per seed and slot: success, length, collided, fell."""
+        n = len(objects_)
+        if not (len(patterns) == len(ratio_lo) == len(ratio_hi) == n) or n == 0:
+            raise ValueError("evaluate needs one object, pattern and speed interval per slot")
+        robot = self.robot if maps is None else self._load(self.robot, maps, "policy")
+        cells = self.env.cells(n, obj=jnp.asarray(objects_, jnp.int32), pattern=jnp.asarray(patterns, jnp.int32),
+                               ratio=(jnp.asarray(ratio_lo, jnp.float32), jnp.asarray(ratio_hi, jnp.float32)))
+        r = jax.device_get(self._evaluate(robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps))
+        return json.dumps({k: np.asarray(v).astype(int if k == "length" else bool).tolist() for k, v in r.items()})
+
+
+
+def check_config(tables_json: str) -> str:
+    """Validates the `env`, `robot` and `mover` tables of a training config; returns a JSON list
+    of problems `{table, key, message}` (key None when the table as a whole is wrong)."""
+    tables: dict[str, Any] = json.loads(tables_json)
+    checks = {"env": EnvConfig, "robot": LearnerConfig, "mover": LearnerConfig}
+    out = []
+    for table, cls in checks.items():
+        d = tables.get(table) or {}
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(d) - known)
+        for k in unknown:
+            out.append({"table": table, "key": k, "message": f"unknown key; expected one of {', '.join(sorted(known))}"})
+        if unknown:
+            continue
+        try:
+            cls.from_dict(d)
+        except (TypeError, ValueError) as e:
+            msg = str(e)
+            key = next((k for k in d if f".{k}" in msg or f"{k} " in msg), None)
+            out.append({"table": table, "key": key, "message": msg})
+    return json.dumps(out)

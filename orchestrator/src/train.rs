@@ -1,0 +1,701 @@
+//! `grasparl train`: the training loop and its phases (SPEC §2), owned by Rust.
+//!
+//! 1. `train`: adversarial self-play (robot and mover from scratch; a mover snapshot enters the
+//!    pool every `pool.snapshot_every` iterations), or the robot against scripted movers.
+//! 2. `selection`: robot candidates kept during phase 1 are scored on held-out scripted
+//!    patterns; each seed keeps its best.
+//! 3. `finetune`: the best robot trains against pool movers (observation delay/hold and action
+//!    repeat drawn per episode) at the finetuning learning rate.
+//!
+//! The run folder holds everything: `config.toml`, `state.json` (the commit point of a
+//! checkpoint: phase, counters, pools, candidates), `checkpoints/<n>/seed<k>_<agent>.safetensors`
+//! (full learner states), `pool/<g>/mover_<id>.safetensors`, `candidates/<it>/seed<k>.safetensors`,
+//! `metrics.jsonl` (one line per iteration) and `policies/` (the results). Every file is written
+//! atomically; files no committed state refers to are removed after each checkpoint, so a run
+//! killed at any moment resumes (`--resume`) from its last checkpoint with the same pool.
+
+use std::collections::{BTreeSet, HashMap};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use pyo3::Python;
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+
+use crate::checkpoint::{load_json, load_map, save_json, save_map, write_atomic, TensorMap};
+use crate::pool::{splitmix, Pool};
+use crate::train_config::{describe, Mode, TrainConfig};
+use crate::trainer::{PyTrainer, Slots};
+
+const STATE_VERSION: u32 = 1;
+const MAX_ROLLBACKS: u32 = 5;
+const SELECTION_OBJECTS: usize = 6;
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Phase {
+    Train,
+    Selection,
+    Finetune,
+    Done,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct Candidate {
+    pub iteration: u64,
+    pub env_steps: u64,
+    /// Folder under `candidates/` with one robot policy per seed.
+    pub dir: String,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct Selected {
+    pub candidate: Option<usize>,
+    pub success_rate: f64,
+}
+
+/// Everything a resumed run needs besides the tensors (serde, `state.json`).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct RunState {
+    pub version: u32,
+    pub phase: Phase,
+    /// Iterations done in the current phase.
+    pub iteration: u64,
+    pub env_steps: u64,
+    /// Control steps per environment so far: the clock of the γ1 curriculum.
+    pub steps_per_env: u64,
+    pub wall_s: f64,
+    pub pools: Vec<Pool>,
+    pub candidates: Vec<Candidate>,
+    pub selected: Vec<Selected>,
+    /// The pool member each seed plays in finetuning.
+    pub opponents: Vec<Option<u64>>,
+    /// Folder under `checkpoints/` of the tensors that go with this state.
+    pub checkpoint: String,
+    pub rollbacks: u32,
+    pub final_success_rate: Vec<f64>,
+}
+
+pub struct TrainArgs {
+    pub config: Option<PathBuf>,
+    pub out: PathBuf,
+    pub resume: bool,
+    pub seeds: Option<u32>,
+    pub population: Option<u32>,
+    pub max_minutes: Option<f64>,
+    pub quiet: bool,
+}
+
+/// Loads and validates a training config (all tables; file and line in every error).
+pub fn load_config(py: Python<'_>, path: &Path) -> Result<(TrainConfig, String)> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let cfg = TrainConfig::parse(path, &text).map_err(anyhow::Error::msg)?;
+    let tables = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover});
+    if let Some(p) = PyTrainer::check_config(py, &tables.to_string())?.first() {
+        bail!("{}", describe(path, &text, p));
+    }
+    Ok((cfg, text))
+}
+
+struct Run<'py> {
+    cfg: TrainConfig,
+    dir: PathBuf,
+    t: PyTrainer<'py>,
+    st: RunState,
+    seeds: usize,
+    started: Instant,
+    wall_at_start: f64,
+    last_ckpt: Instant,
+    quiet: bool,
+    selection_ids: Vec<usize>,
+}
+
+fn seed_dir(i: usize) -> String {
+    format!("seed{i}")
+}
+
+impl<'py> Run<'py> {
+    fn pool_of(&self, seed: usize) -> usize {
+        if self.cfg.run.population {
+            0
+        } else {
+            seed
+        }
+    }
+
+    fn per_iter(&self) -> u64 {
+        self.t.info.env_steps_per_iteration
+    }
+
+    fn phase_iters(&self, phase: Phase) -> u64 {
+        let steps = match phase {
+            Phase::Train => self.cfg.schedule.train_env_steps,
+            Phase::Finetune => self.cfg.schedule.finetune_env_steps,
+            _ => 0,
+        };
+        steps.div_ceil(self.per_iter())
+    }
+
+    fn wall(&self) -> f64 {
+        self.wall_at_start + self.started.elapsed().as_secs_f64()
+    }
+
+    // ------------------------------------------------------------------ checkpoints
+    fn checkpoint(&mut self) -> Result<()> {
+        let name = format!("{:012}_{:?}_{}", self.st.env_steps, self.st.phase, self.st.iteration).to_lowercase();
+        let dir = self.dir.join("checkpoints").join(&name);
+        let agents: &[&str] = if self.cfg.run.mode == Mode::Adversarial { &["robot", "mover"] } else { &["robot"] };
+        for agent in agents {
+            let maps = self.t.get_state(agent, "full")?;
+            for (i, m) in maps.iter().enumerate() {
+                save_map(&dir.join(format!("{}_{agent}.safetensors", seed_dir(i))), m, &HashMap::new())?;
+            }
+        }
+        self.st.checkpoint = name;
+        self.st.wall_s = self.wall();
+        save_json(&self.dir.join("state.json"), &self.st)?;
+        self.last_ckpt = Instant::now();
+        self.collect_garbage()?;
+        Ok(())
+    }
+
+    /// Removes files the committed state no longer refers to (older checkpoints, evicted pool
+    /// members, dropped candidates): only after `state.json` is in place.
+    fn collect_garbage(&self) -> Result<()> {
+        let keep_ckpt: BTreeSet<String> = [self.st.checkpoint.clone()].into();
+        remove_except(&self.dir.join("checkpoints"), &keep_ckpt)?;
+        for (g, pool) in self.st.pools.iter().enumerate() {
+            let keep: BTreeSet<String> = pool.members.iter().map(|m| m.file.clone()).collect();
+            remove_except(&self.dir.join("pool").join(g.to_string()), &keep)?;
+        }
+        let keep: BTreeSet<String> = self.st.candidates.iter().map(|c| c.dir.clone()).collect();
+        remove_except(&self.dir.join("candidates"), &keep)?;
+        Ok(())
+    }
+
+    fn restore(&mut self) -> Result<()> {
+        let dir = self.dir.join("checkpoints").join(&self.st.checkpoint);
+        let agents: &[&str] = if self.cfg.run.mode == Mode::Adversarial { &["robot", "mover"] } else { &["robot"] };
+        for agent in agents {
+            let maps = (0..self.seeds)
+                .map(|i| load_map(&dir.join(format!("{}_{agent}.safetensors", seed_dir(i)))))
+                .collect::<std::result::Result<Vec<_>, _>>()?;
+            self.t.set_state(agent, &maps, "full")?;
+        }
+        if self.st.phase == Phase::Finetune {
+            self.load_opponents()?;
+        }
+        Ok(())
+    }
+
+    fn log(&self, bar: Option<&ProgressBar>, msg: &str) {
+        match bar {
+            Some(b) if !b.is_hidden() => b.println(msg),
+            _ if !self.quiet => eprintln!("{msg}"),
+            _ => {}
+        }
+    }
+
+    // ------------------------------------------------------------------ metrics
+    fn append_metrics(&self, line: &Value) -> Result<()> {
+        let path = self.dir.join("metrics.jsonl");
+        let mut f = std::fs::OpenOptions::new().create(true).append(true).open(&path)?;
+        writeln!(f, "{line}")?;
+        f.flush()?;
+        Ok(())
+    }
+
+    /// On resume: drop metric lines written after the checkpoint being resumed.
+    fn truncate_metrics(&self) -> Result<()> {
+        let path = self.dir.join("metrics.jsonl");
+        let Ok(text) = std::fs::read_to_string(&path) else { return Ok(()) };
+        let keep: Vec<&str> = text
+            .lines()
+            .filter(|l| {
+                serde_json::from_str::<Value>(l)
+                    .ok()
+                    .and_then(|v| v.get("env_steps").and_then(Value::as_u64))
+                    .is_some_and(|s| s <= self.st.env_steps)
+            })
+            .collect();
+        let mut out = keep.join("\n");
+        if !out.is_empty() {
+            out.push('\n');
+        }
+        write_atomic(&path, out.as_bytes())?;
+        Ok(())
+    }
+
+    // ------------------------------------------------------------------ phases
+    fn progress(&self, phase: Phase, total: u64) -> ProgressBar {
+        let bar = if self.quiet {
+            ProgressBar::with_draw_target(Some(total), ProgressDrawTarget::hidden())
+        } else {
+            ProgressBar::new(total)
+        };
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>9} [{bar:30}] {human_pos}/{human_len} env steps  {per_sec}  ETA {eta}  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+        );
+        bar.set_prefix(format!("{phase:?}").to_lowercase());
+        bar
+    }
+
+    fn iterate_phase(&mut self, phase: Phase, deadline: Option<Instant>) -> Result<bool> {
+        let iters = self.phase_iters(phase);
+        let sched = self.cfg.schedule.clone();
+        let (lr_r, lr_m) = match phase {
+            Phase::Finetune => (sched.finetune_learning_rate, 0.0),
+            _ => (sched.learning_rate, sched.learning_rate),
+        };
+        let py_phase = match (phase, self.cfg.run.mode) {
+            (Phase::Finetune, _) => "finetune",
+            (_, Mode::Adversarial) => "adversarial",
+            (_, Mode::Scripted) => "scripted",
+        };
+        self.t.start(py_phase, self.st.env_steps)?;
+        let bar = self.progress(phase, iters * self.per_iter());
+        bar.set_position(self.st.iteration * self.per_iter());
+        let inject = std::env::var("GRASPARL_INJECT_NAN_AT").ok().and_then(|v| v.parse::<u64>().ok());
+        while self.st.iteration < iters {
+            if deadline.is_some_and(|d| Instant::now() >= d) {
+                self.checkpoint()?;
+                bar.abandon();
+                return Ok(false);
+            }
+            let it = self.st.iteration;
+            if phase == Phase::Finetune && it.is_multiple_of(self.cfg.pool.opponent_every) {
+                self.draw_opponents(it)?;
+            }
+            if inject == Some(it) && self.st.rollbacks == 0 && phase == Phase::Train {
+                self.t.inject_nan()?;
+            }
+            let gamma = sched.gamma(self.st.steps_per_env);
+            // a rolled-back run draws fresh keys (attempt), so it does not replay the same failure
+            let m = self.t.iterate(it, self.st.rollbacks, (gamma, sched.mover_gamma), (lr_r, lr_m))?;
+            if !m.finite.iter().all(|f| *f) {
+                let bad: Vec<usize> = m.finite.iter().enumerate().filter(|(_, f)| !**f).map(|(i, _)| i).collect();
+                if self.st.rollbacks >= MAX_ROLLBACKS {
+                    bail!("non-finite losses or parameters (seeds {bad:?}) after {MAX_ROLLBACKS} rollbacks; stopping");
+                }
+                let committed: RunState = load_json(&self.dir.join("state.json"))?;
+                let rollbacks = self.st.rollbacks + 1;
+                self.log(
+                    Some(&bar),
+                    &format!(
+                        "warning: non-finite losses or parameters at {phase:?} iteration {it} (seeds {bad:?}); \
+                         rolled back to checkpoint {} (iteration {})",
+                        committed.checkpoint, committed.iteration
+                    ),
+                );
+                self.st = RunState { rollbacks, ..committed };
+                self.restore()?;
+                self.truncate_metrics()?;
+                self.append_metrics(&json!({"event": "rollback", "phase": phase, "at_iteration": it,
+                    "to_iteration": self.st.iteration, "env_steps": self.st.env_steps, "seeds": bad}))?;
+                self.t.start(py_phase, self.st.env_steps)?;
+                bar.set_position(self.st.iteration * self.per_iter());
+                continue;
+            }
+            self.st.iteration += 1;
+            self.st.env_steps += self.per_iter();
+            self.st.steps_per_env += self.cfg.run.unroll as u64;
+            let sps = self.per_iter() as f64 / m.seconds.max(1e-9);
+            let mut line = json!({"phase": phase, "iteration": self.st.iteration, "env_steps": self.st.env_steps,
+                "gamma_robot": gamma, "lr_robot": lr_r, "seconds": m.seconds, "env_steps_per_s": sps,
+                "wall_s": self.wall()});
+            for (k, v) in &m.values {
+                line[k] = json!(v);
+            }
+            if phase == Phase::Finetune {
+                self.record_games(&m)?;
+                line["opponents"] = json!(self.st.opponents);
+            }
+            self.append_metrics(&line)?;
+            let sr = mean(m.values.get("success_rate").map(Vec::as_slice).unwrap_or(&[]));
+            bar.set_position(self.st.iteration * self.per_iter());
+            bar.set_message(format!("SR {sr:.2}  γ1 {gamma:.3}  {sps:.0} steps/s"));
+            if phase == Phase::Train {
+                self.snapshots(&m)?;
+            }
+            let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
+            if due {
+                self.checkpoint()?;
+            }
+        }
+        bar.finish_and_clear();
+        Ok(true)
+    }
+
+    /// Adversarial phase bookkeeping: mover snapshots into the pool, robot candidates.
+    fn snapshots(&mut self, m: &crate::trainer::IterMetrics) -> Result<()> {
+        let it = self.st.iteration;
+        let last = it == self.phase_iters(Phase::Train);
+        if self.cfg.run.mode == Mode::Adversarial && (it.is_multiple_of(self.cfg.pool.snapshot_every) || last) {
+            let maps = self.t.get_state("mover", "policy")?;
+            let sr = m.values.get("success_rate").cloned().unwrap_or_default();
+            for (i, map) in maps.iter().enumerate() {
+                let g = self.pool_of(i);
+                let win = 1.0 - sr.get(i).copied().unwrap_or(0.0);
+                let (member, _) = self.st.pools[g].add(self.st.env_steps, it, i as u32, win);
+                let meta = HashMap::from([
+                    ("agent".to_string(), "mover".to_string()),
+                    ("seed".to_string(), i.to_string()),
+                    ("env_steps".to_string(), self.st.env_steps.to_string()),
+                    ("learner".to_string(), json!(self.cfg.mover).to_string()),
+                ]);
+                save_map(&self.dir.join("pool").join(g.to_string()).join(&member.file), map, &meta)?;
+            }
+        }
+        if it.is_multiple_of(self.cfg.selection.candidate_every) || last {
+            let maps = self.t.get_state("robot", "policy")?;
+            let dir = format!("{it:08}");
+            for (i, map) in maps.iter().enumerate() {
+                save_map(
+                    &self.dir.join("candidates").join(&dir).join(format!("{}.safetensors", seed_dir(i))),
+                    map,
+                    &HashMap::new(),
+                )?;
+            }
+            self.st.candidates.retain(|c| c.dir != dir);
+            self.st.candidates.push(Candidate { iteration: it, env_steps: self.st.env_steps, dir });
+        }
+        Ok(())
+    }
+
+    fn draw_opponents(&mut self, it: u64) -> Result<()> {
+        let p = &self.cfg.pool;
+        for i in 0..self.seeds {
+            let pool = &self.st.pools[self.pool_of(i)];
+            let draw = splitmix(self.cfg.run.seed ^ (it << 8) ^ i as u64 ^ ((self.st.rollbacks as u64) << 48));
+            let idx = pool.sample(p.sampling, p.half_life, draw).context("finetuning needs a non-empty pool")?;
+            self.st.opponents[i] = Some(pool.members[idx].id);
+        }
+        self.load_opponents()
+    }
+
+    fn load_opponents(&self) -> Result<()> {
+        let mut maps: Vec<TensorMap> = Vec::new();
+        for i in 0..self.seeds {
+            let g = self.pool_of(i);
+            let id = self.st.opponents[i].context("no opponent drawn")?;
+            let m = self.st.pools[g].members.iter().find(|m| m.id == id).context("opponent left the pool")?;
+            maps.push(load_map(&Pool::path(&self.dir.join("pool").join(g.to_string()), m))?);
+        }
+        self.t.set_opponents(&maps)
+    }
+
+    fn record_games(&mut self, m: &crate::trainer::IterMetrics) -> Result<()> {
+        let eps = m.values.get("episodes").cloned().unwrap_or_default();
+        let sr = m.values.get("success_rate").cloned().unwrap_or_default();
+        for i in 0..self.seeds {
+            let (Some(id), Some(n), Some(s)) = (self.st.opponents[i], eps.get(i), sr.get(i)) else { continue };
+            let g = self.pool_of(i);
+            self.st.pools[g].record(id, *n as u64, s * n);
+        }
+        Ok(())
+    }
+
+    fn selection_slots(&self) -> Result<Slots> {
+        let sel = &self.cfg.selection;
+        let mut s = Slots::default();
+        for p in &sel.patterns {
+            let pid =
+                self.t.info.patterns.iter().position(|x| x == p).with_context(|| format!("unknown pattern {p}"))?;
+            for &o in &self.selection_ids {
+                for _ in 0..sel.episodes {
+                    s.objects.push(o);
+                    s.patterns.push(pid);
+                    s.lo.push(sel.speed_ratio[0]);
+                    s.hi.push(sel.speed_ratio[1]);
+                }
+            }
+        }
+        Ok(s)
+    }
+
+    /// Scores every candidate on the selection slots; each seed keeps its best.
+    fn select(&mut self, bar_quiet: bool) -> Result<()> {
+        let slots = self.selection_slots()?;
+        let mut best: Vec<Selected> = vec![Selected { candidate: None, success_rate: -1.0 }; self.seeds];
+        for (ci, c) in self.st.candidates.iter().enumerate() {
+            let maps = (0..self.seeds)
+                .map(|i| {
+                    load_map(&self.dir.join("candidates").join(&c.dir).join(format!("{}.safetensors", seed_dir(i))))
+                })
+                .collect::<std::result::Result<Vec<_>, _>>()?;
+            let r = self.t.evaluate(Some(&maps), &slots, self.cfg.run.seed)?;
+            for (i, b) in best.iter_mut().enumerate() {
+                let sr = rate(&r.success[i]);
+                // ties go to the later candidate (more training)
+                if sr >= b.success_rate {
+                    *b = Selected { candidate: Some(ci), success_rate: sr };
+                }
+            }
+            if !bar_quiet {
+                let srs: Vec<String> = (0..self.seeds).map(|i| format!("{:.2}", rate(&r.success[i]))).collect();
+                eprintln!("selection: candidate at iteration {} SR [{}]", c.iteration, srs.join(", "));
+            }
+        }
+        self.st.selected = best;
+        Ok(())
+    }
+
+    fn load_selected(&self) -> Result<()> {
+        let mut maps = Vec::new();
+        for (i, s) in self.st.selected.iter().enumerate() {
+            let c = &self.st.candidates[s.candidate.context("no candidate selected")?];
+            maps.push(load_map(
+                &self.dir.join("candidates").join(&c.dir).join(format!("{}.safetensors", seed_dir(i))),
+            )?);
+        }
+        self.t.set_state("robot", &maps, "policy")
+    }
+
+    fn write_policies(&mut self) -> Result<()> {
+        let slots = self.selection_slots()?;
+        let r = self.t.evaluate(None, &slots, self.cfg.run.seed)?;
+        self.st.final_success_rate = (0..self.seeds).map(|i| rate(&r.success[i])).collect();
+        let maps = self.t.get_state("robot", "policy")?;
+        let best = (0..self.seeds)
+            .max_by(|&a, &b| self.st.final_success_rate[a].total_cmp(&self.st.final_success_rate[b]).then(b.cmp(&a)))
+            .unwrap_or(0);
+        for (i, m) in maps.iter().enumerate() {
+            let meta = self.policy_meta(i);
+            save_map(&self.dir.join("policies").join(format!("robot_{}.safetensors", seed_dir(i))), m, &meta)?;
+        }
+        if self.cfg.run.population || self.seeds == 1 {
+            save_map(&self.dir.join("policies").join("robot.safetensors"), &maps[best], &self.policy_meta(best))?;
+        }
+        Ok(())
+    }
+
+    fn policy_meta(&self, i: usize) -> HashMap<String, String> {
+        HashMap::from([
+            ("agent".to_string(), "robot".to_string()),
+            ("seed".to_string(), (self.cfg.run.seed + i as u64).to_string()),
+            ("env_steps".to_string(), self.st.env_steps.to_string()),
+            ("learner".to_string(), json!(self.cfg.robot).to_string()),
+            ("env".to_string(), json!(self.cfg.env).to_string()),
+            (
+                "selection_success_rate".to_string(),
+                format!("{:.4}", self.st.final_success_rate.get(i).copied().unwrap_or(0.0)),
+            ),
+        ])
+    }
+}
+
+fn rate(v: &[bool]) -> f64 {
+    v.iter().filter(|x| **x).count() as f64 / v.len().max(1) as f64
+}
+
+fn mean(v: &[f64]) -> f64 {
+    v.iter().sum::<f64>() / v.len().max(1) as f64
+}
+
+fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().to_string();
+        if !keep.contains(&name) {
+            let p = e.path();
+            if p.is_dir() {
+                std::fs::remove_dir_all(&p)?;
+            } else {
+                std::fs::remove_file(&p)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Summary of a finished (or stopped) run, printed and kept as `summary.json`.
+#[derive(Debug, Serialize)]
+pub struct TrainSummary {
+    pub out: String,
+    pub finished: bool,
+    pub phase: Phase,
+    pub env_steps: u64,
+    pub wall_s: f64,
+    pub device: String,
+    pub selected: Vec<Selected>,
+    pub final_success_rate: Vec<f64>,
+    pub pool_sizes: Vec<usize>,
+    pub rollbacks: u32,
+}
+
+pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
+    let dir = a.out.clone();
+    let saved = dir.join("config.toml");
+    let (mut cfg, text) = if a.resume {
+        if !dir.join("state.json").exists() {
+            bail!("{}: nothing to resume (no state.json)", dir.display());
+        }
+        if let Some(c) = &a.config {
+            let (_, t) = load_config(py, c)?;
+            let old = std::fs::read_to_string(&saved).unwrap_or_default();
+            if t != old {
+                bail!("--resume with a config that differs from {}; omit --config to continue", saved.display());
+            }
+        }
+        load_config(py, &saved)?
+    } else {
+        let c = a.config.as_ref().context("--config is required for a new run")?;
+        if dir.join("state.json").exists() {
+            bail!("{} already holds a run; pass --resume to continue it or choose another --out", dir.display());
+        }
+        load_config(py, c)?
+    };
+    if !a.resume {
+        if let Some(n) = a.population {
+            cfg.run.seeds = n;
+            cfg.run.population = true;
+        }
+        if let Some(n) = a.seeds {
+            cfg.run.seeds = n;
+            cfg.run.population = false;
+        }
+    }
+    let problems = cfg.problems();
+    if let Some(p) = problems.first() {
+        bail!("{}", describe(&saved, &text, p));
+    }
+    // the effective config (with --seeds/--population folded in) is what a resume reads
+    let effective = toml::to_string(&cfg).context("serialising the config")?;
+    if !a.resume {
+        write_atomic(&saved, effective.as_bytes())?;
+    }
+    let seeds = cfg.run.seeds as usize;
+    let f = &cfg.finetune;
+    let tcfg = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": cfg.run.batch,
+        "unroll": cfg.run.unroll, "seeds": seeds, "seed": cfg.run.seed, "train_patterns": ["line", "sine", "circle"],
+        "augment": [f.max_delay, f.max_hold, f.max_repeat]});
+    let t = PyTrainer::new(py, &tcfg.to_string())?;
+    let n_pools = if cfg.run.population { 1 } else { seeds };
+    let st = if a.resume {
+        let st: RunState = load_json(&dir.join("state.json"))?;
+        if st.version != STATE_VERSION {
+            bail!("{}: state version {} (this build reads {STATE_VERSION})", dir.display(), st.version);
+        }
+        st
+    } else {
+        RunState {
+            version: STATE_VERSION,
+            phase: Phase::Train,
+            iteration: 0,
+            env_steps: 0,
+            steps_per_env: 0,
+            wall_s: 0.0,
+            pools: (0..n_pools).map(|_| Pool::new(cfg.pool.capacity, cfg.pool.eviction)).collect(),
+            candidates: Vec::new(),
+            selected: Vec::new(),
+            opponents: vec![None; seeds],
+            checkpoint: String::new(),
+            rollbacks: 0,
+            final_success_rate: Vec::new(),
+        }
+    };
+    let wall_at_start = st.wall_s;
+    let quiet = a.quiet;
+    let mut run = Run {
+        cfg,
+        dir: dir.clone(),
+        t,
+        st,
+        seeds,
+        started: Instant::now(),
+        wall_at_start,
+        last_ckpt: Instant::now(),
+        quiet,
+        selection_ids: (0..SELECTION_OBJECTS).collect(),
+    };
+    if a.resume {
+        run.restore()?;
+        run.truncate_metrics()?;
+        run.log(
+            None,
+            &format!(
+                "resumed {} at {:?} iteration {} ({} env steps)",
+                dir.display(),
+                run.st.phase,
+                run.st.iteration,
+                run.st.env_steps
+            ),
+        );
+    } else {
+        run.checkpoint()?; // the initial state: what a rollback before the first checkpoint returns to
+    }
+    let deadline = a.max_minutes.map(|m| Instant::now() + std::time::Duration::from_secs_f64(m * 60.0));
+    let finished = loop {
+        match run.st.phase {
+            Phase::Train => {
+                if !run.iterate_phase(Phase::Train, deadline)? {
+                    break false;
+                }
+                run.st.phase = Phase::Selection;
+                run.st.iteration = 0;
+                run.checkpoint()?;
+            }
+            Phase::Selection => {
+                run.select(quiet)?;
+                run.load_selected()?;
+                let ft = run.cfg.schedule.finetune_env_steps > 0;
+                run.st.phase = if ft { Phase::Finetune } else { Phase::Done };
+                run.st.iteration = 0;
+                if !ft {
+                    run.write_policies()?;
+                }
+                run.checkpoint()?;
+            }
+            Phase::Finetune => {
+                if !run.iterate_phase(Phase::Finetune, deadline)? {
+                    break false;
+                }
+                run.st.phase = Phase::Done;
+                run.write_policies()?;
+                run.checkpoint()?;
+            }
+            Phase::Done => break true,
+        }
+    };
+    let summary = TrainSummary {
+        out: dir.display().to_string(),
+        finished,
+        phase: run.st.phase,
+        env_steps: run.st.env_steps,
+        wall_s: run.wall(),
+        device: run.t.info.device.clone(),
+        selected: run.st.selected.clone(),
+        final_success_rate: run.st.final_success_rate.clone(),
+        pool_sizes: run.st.pools.iter().map(Pool::len).collect(),
+        rollbacks: run.st.rollbacks,
+    };
+    save_json(&dir.join("summary.json"), &summary)?;
+    Ok(summary)
+}
+
+/// `grasparl pool list RUN`: the committed pools of a run.
+pub fn pool_list(run: &Path) -> Result<String> {
+    let st: RunState = load_json(&run.join("state.json"))?;
+    let mut out = String::new();
+    for (g, p) in st.pools.iter().enumerate() {
+        out += &format!("pool {g}: {} of {} members (eviction {:?})\n", p.len(), p.capacity, p.eviction);
+        out += &format!(
+            "  {:>5} {:>12} {:>9} {:>5} {:>8} {:>7}  file\n",
+            "id", "env_steps", "iteration", "seed", "win_rate", "games"
+        );
+        for m in &p.members {
+            out += &format!(
+                "  {:>5} {:>12} {:>9} {:>5} {:>8.3} {:>7}  {}\n",
+                m.id, m.env_steps, m.iteration, m.seed, m.win_rate, m.games, m.file
+            );
+        }
+    }
+    Ok(out)
+}

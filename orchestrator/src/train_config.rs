@@ -1,0 +1,319 @@
+//! The training configuration (`configs/grasparl.toml` and its variants), validated strictly:
+//! unknown keys and out-of-range values are errors that name the file and the line.
+//!
+//! The orchestrator's own tables (`run`, `schedule`, `pool`, `selection`, `finetune`) are typed
+//! here; `env`, `robot` and `mover` are the Python side's `EnvConfig` and `LearnerConfig`, passed
+//! through as tables and checked by `jax_env.trainer.check_config` (same file/line errors).
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+
+use crate::pool::{Eviction, Sampling};
+
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Robot and mover learn together (GraspARL and the w/o OGAR / w/o CC ablations).
+    Adversarial,
+    /// The robot learns against the scripted train patterns (vanilla RL, w/o ADV).
+    Scripted,
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunConfig {
+    pub mode: Mode,
+    pub seed: u64,
+    /// Independent runs trained together on one device (vmapped over seeds).
+    pub seeds: u32,
+    /// Population-based finetuning: the seeds share one pool and the best robot is kept.
+    pub population: bool,
+    /// Environments per seed.
+    pub batch: u32,
+    /// Control steps per environment per iteration (one rollout, one update per agent).
+    pub unroll: u32,
+    pub checkpoint_minutes: f64,
+}
+
+impl Default for RunConfig {
+    fn default() -> Self {
+        RunConfig {
+            mode: Mode::Adversarial,
+            seed: 0,
+            seeds: 1,
+            population: false,
+            batch: 4096,
+            unroll: 32,
+            checkpoint_minutes: 5.0,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScheduleConfig {
+    /// Environment steps (all seeds) of the adversarial or scripted phase.
+    pub train_env_steps: u64,
+    /// Environment steps (all seeds) of finetuning against the pool (0: no finetuning).
+    pub finetune_env_steps: u64,
+    /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = control steps per environment.
+    pub gamma_start: f64,
+    pub gamma_growth: f64,
+    pub gamma_max: f64,
+    pub mover_gamma: f64,
+    pub learning_rate: f64,
+    pub finetune_learning_rate: f64,
+}
+
+impl Default for ScheduleConfig {
+    fn default() -> Self {
+        ScheduleConfig {
+            train_env_steps: 100_000_000,
+            finetune_env_steps: 20_000_000,
+            gamma_start: 0.5,
+            gamma_growth: 5e-6,
+            gamma_max: 0.96,
+            mover_gamma: 0.9,
+            learning_rate: 1e-3,
+            finetune_learning_rate: 1e-4,
+        }
+    }
+}
+
+impl ScheduleConfig {
+    /// The robot's discount after `t` control steps per environment.
+    pub fn gamma(&self, t: u64) -> f64 {
+        (self.gamma_start + self.gamma_growth * t as f64).min(self.gamma_max)
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct PoolConfig {
+    pub capacity: usize,
+    /// A mover snapshot enters the pool every this many iterations of the adversarial phase.
+    pub snapshot_every: u64,
+    pub eviction: Eviction,
+    pub sampling: Sampling,
+    /// For `recency` sampling: the weight halves every this many members back.
+    pub half_life: f64,
+    /// Finetuning draws a new opponent every this many iterations.
+    pub opponent_every: u64,
+}
+
+impl Default for PoolConfig {
+    fn default() -> Self {
+        PoolConfig {
+            capacity: 32,
+            snapshot_every: 20,
+            eviction: Eviction::Oldest,
+            sampling: Sampling::Uniform,
+            half_life: 8.0,
+            opponent_every: 5,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct SelectionConfig {
+    /// A robot candidate is kept every this many iterations of the first phase (and at its end).
+    pub candidate_every: u64,
+    /// Held-out scripted patterns that score the candidates (never the test patterns).
+    pub patterns: Vec<String>,
+    pub speed_ratio: [f64; 2],
+    /// Episodes per pattern and object.
+    pub episodes: u32,
+}
+
+impl Default for SelectionConfig {
+    fn default() -> Self {
+        SelectionConfig {
+            candidate_every: 20,
+            patterns: vec!["line".into(), "sine".into(), "circle".into()],
+            speed_ratio: [0.0, 0.5],
+            episodes: 4,
+        }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct FinetuneConfig {
+    /// Per episode, the pool mover sees observations up to `max_delay` steps old, refreshed
+    /// every 1..=`max_hold` steps, and repeats each action 1..=`max_repeat` steps.
+    pub max_delay: u32,
+    pub max_hold: u32,
+    pub max_repeat: u32,
+}
+
+impl Default for FinetuneConfig {
+    fn default() -> Self {
+        FinetuneConfig { max_delay: 3, max_hold: 3, max_repeat: 3 }
+    }
+}
+
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    pub run: RunConfig,
+    pub schedule: ScheduleConfig,
+    pub pool: PoolConfig,
+    pub selection: SelectionConfig,
+    pub finetune: FinetuneConfig,
+    /// `jax_env.config.EnvConfig` keys.
+    pub env: toml::Table,
+    /// `jax_env.learner.LearnerConfig` keys of each agent.
+    pub robot: toml::Table,
+    pub mover: toml::Table,
+}
+
+/// The line (1-based) where `key` is set inside `[table]` of a TOML text, else the table's
+/// header line, else None.
+pub fn line_of(text: &str, table: &str, key: Option<&str>) -> Option<usize> {
+    let mut current = String::new();
+    let mut header = None;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(rest) = line.strip_prefix('[') {
+            current = rest.trim_end_matches(']').trim().to_string();
+            if current == table {
+                header = Some(i + 1);
+            }
+            continue;
+        }
+        if current == table {
+            if let Some(k) = key {
+                let name = line.split('=').next().unwrap_or("").trim().trim_matches('"');
+                if line.contains('=') && name == k {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    header
+}
+
+/// A validation problem: which table and key, and what is wrong.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+pub struct Problem {
+    pub table: String,
+    pub key: Option<String>,
+    pub message: String,
+}
+
+pub fn describe(path: &Path, text: &str, p: &Problem) -> String {
+    let at = line_of(text, &p.table, p.key.as_deref()).map(|l| format!(", line {l}")).unwrap_or_default();
+    let key = p.key.as_ref().map(|k| format!("{}.{k}", p.table)).unwrap_or_else(|| format!("[{}]", p.table));
+    format!("{}{at}: {key}: {}", path.display(), p.message)
+}
+
+impl TrainConfig {
+    pub fn parse(path: &Path, text: &str) -> Result<Self, String> {
+        let cfg: TrainConfig = toml::from_str(text).map_err(|e| format!("{}: {e}", path.display()))?;
+        let problems = cfg.problems();
+        if let Some(p) = problems.first() {
+            return Err(describe(path, text, p));
+        }
+        Ok(cfg)
+    }
+
+    /// Range checks of the orchestrator's tables.
+    pub fn problems(&self) -> Vec<Problem> {
+        let mut out = Vec::new();
+        let mut bad = |table: &str, key: &str, ok: bool, msg: &str| {
+            if !ok {
+                out.push(Problem { table: table.into(), key: Some(key.into()), message: msg.into() });
+            }
+        };
+        let (r, s, p, sel, f) = (&self.run, &self.schedule, &self.pool, &self.selection, &self.finetune);
+        bad("run", "seeds", (1..=64).contains(&r.seeds), "must be between 1 and 64");
+        bad("run", "batch", r.batch >= 1, "must be positive");
+        bad("run", "unroll", (1..=1000).contains(&r.unroll), "must be between 1 and 1000");
+        bad("run", "checkpoint_minutes", r.checkpoint_minutes > 0.0, "must be positive");
+        bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
+        bad("schedule", "gamma_start", (0.0..1.0).contains(&s.gamma_start), "must be in [0, 1)");
+        bad("schedule", "gamma_max", s.gamma_max >= s.gamma_start && s.gamma_max < 1.0, "must be in [gamma_start, 1)");
+        bad("schedule", "gamma_growth", s.gamma_growth >= 0.0, "must not be negative");
+        bad("schedule", "mover_gamma", (0.0..1.0).contains(&s.mover_gamma), "must be in [0, 1)");
+        bad("schedule", "learning_rate", s.learning_rate > 0.0 && s.learning_rate < 1.0, "must be in (0, 1)");
+        bad(
+            "schedule",
+            "finetune_learning_rate",
+            s.finetune_learning_rate > 0.0 && s.finetune_learning_rate < 1.0,
+            "must be in (0, 1)",
+        );
+        bad(
+            "schedule",
+            "finetune_env_steps",
+            s.finetune_env_steps == 0 || r.mode == Mode::Adversarial,
+            "finetuning plays pool movers, which only the adversarial mode makes: set it to 0",
+        );
+        bad("pool", "capacity", p.capacity >= 1, "must be positive");
+        bad("pool", "snapshot_every", p.snapshot_every >= 1, "must be positive");
+        bad("pool", "opponent_every", p.opponent_every >= 1, "must be positive");
+        bad("pool", "half_life", p.half_life > 0.0, "must be positive");
+        bad("selection", "candidate_every", sel.candidate_every >= 1, "must be positive");
+        bad("selection", "episodes", sel.episodes >= 1, "must be positive");
+        bad("selection", "patterns", !sel.patterns.is_empty(), "must name at least one pattern");
+        let [lo, hi] = sel.speed_ratio;
+        bad("selection", "speed_ratio", 0.0 <= lo && lo <= hi && hi <= 1.0, "must be [lo, hi] within [0, 1]");
+        for bad_p in
+            sel.patterns.iter().filter(|p| ["arc", "oval", "random_waypoint", "random_action"].contains(&p.as_str()))
+        {
+            out.push(Problem {
+                table: "selection".into(),
+                key: Some("patterns".into()),
+                message: format!("{bad_p} is a test pattern; selection must use held-out train patterns"),
+            });
+        }
+        let mut bad = |key: &str, ok: bool| {
+            if !ok {
+                out.push(Problem { table: "finetune".into(), key: Some(key.into()), message: "out of range".into() });
+            }
+        };
+        bad("max_delay", f.max_delay <= 50);
+        bad("max_hold", (1..=50).contains(&f.max_hold));
+        bad("max_repeat", (1..=50).contains(&f.max_repeat));
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shipped_configs_parse() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
+        for name in ["grasparl", "vanilla_rl", "no_adv", "no_ogar", "no_cc", "no_adv_no_ogar", "smoke"] {
+            let path = dir.join(format!("{name}.toml"));
+            let text = std::fs::read_to_string(&path).unwrap();
+            TrainConfig::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn unknown_keys_and_ranges_name_the_line() {
+        let p = Path::new("x.toml");
+        let err = TrainConfig::parse(p, "[run]\nseed = 1\nbatchsize = 4\n").unwrap_err();
+        assert!(err.contains("batchsize") && err.contains("line 3") && err.contains("x.toml"), "{err}");
+        let err = TrainConfig::parse(p, "[run]\nseed = 1\n\n[schedule]\ngamma_start = 1.5\n").unwrap_err();
+        assert!(err.contains("line 5") && err.contains("schedule.gamma_start"), "{err}");
+        let err = TrainConfig::parse(p, "[selection]\npatterns = [\"arc\"]\n").unwrap_err();
+        assert!(err.contains("test pattern") && err.contains("line 2"), "{err}");
+        let err =
+            TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nfinetune_env_steps = 5\n").unwrap_err();
+        assert!(err.contains("finetune_env_steps") && err.contains("line 4"), "{err}");
+    }
+
+    #[test]
+    fn gamma_curriculum_grows_to_its_cap() {
+        let s = ScheduleConfig::default();
+        assert_eq!(s.gamma(0), 0.5);
+        assert!((s.gamma(10_000) - 0.55).abs() < 1e-12);
+        assert_eq!(s.gamma(92_000), 0.96);
+        assert_eq!(s.gamma(10_000_000), 0.96);
+    }
+}

@@ -1,0 +1,157 @@
+"""Training (`grasparl train`, Rust loop over `jax_env.trainer.Trainer`): config errors name file
+and line; a run killed with SIGKILL resumes from its last checkpoint with the same pool; a
+non-finite update rolls back; parameter maps round-trip; the finetuning mover perturbations."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+import pytest
+
+from jax_env import learner, selfplay
+from jax_env.trainer import check_config, flatten, from_map, to_map, unflatten
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+GRASPARL = [sys.executable, "-m", "jax_env.cli"]
+
+
+def _run(args, **kw):
+    return subprocess.run(GRASPARL + args, capture_output=True, text=True, cwd=ROOT, timeout=600, **kw)
+
+
+@pytest.mark.parametrize("text, expect", [
+    ("[run]\nseed = 1\nbatchsize = 4\n", ["bad.toml", "line 3", "batchsize"]),
+    ("[run]\nseed = 1\n[schedule]\nmover_gamma = 1.5\n", ["line 4", "schedule.mover_gamma"]),
+    ("[run]\nseed = 1\n[env]\nmax_step = 300\n", ["line 4", "env.max_step", "unknown key"]),
+    ("[robot]\nalgo = \"sac\"\n", ["line 2", "robot.algo", "ppo"]),
+])
+def test_config_errors_name_the_file_and_line(tmp_path, text, expect):
+    cfg = tmp_path / "bad.toml"
+    cfg.write_text(text)
+    r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run")])
+    assert r.returncode != 0
+    for e in expect:
+        assert e in r.stderr, r.stderr
+    assert not (tmp_path / "run" / "state.json").exists()
+
+
+def test_check_config_reports_python_tables():
+    assert json.loads(check_config(json.dumps({"env": {"reward": "ogar"}}))) == []
+    p = json.loads(check_config(json.dumps({"mover": {"epochs": 0}})))
+    assert p and p[0]["table"] == "mover"
+
+
+def test_parameter_maps_round_trip():
+    cfg = learner.LearnerConfig(hidden=(8,), lstm_units=4)
+    st = learner.init(jax.random.key(0), cfg, 5, 3)
+    st2 = learner.init(jax.random.key(1), cfg, 5, 3)
+    flat = from_map(to_map(jax.device_get(flatten(st))))
+    assert {"step", "params/pi_out/kernel", "norm/mean"} <= set(flat) and any(k.startswith("opt/") for k in flat)
+    back = unflatten(st2, flat)
+    for a, b in zip(jax.tree.leaves(flatten(back)), jax.tree.leaves(flatten(st))):
+        np.testing.assert_array_equal(np.asarray(a), np.asarray(b))
+    # a policy map (parameters and observation statistics) leaves the optimiser state alone
+    pol = from_map(to_map(jax.device_get(flatten(st)), ("params/", "norm/")))
+    assert not any(k.startswith("opt/") for k in pol)
+    with pytest.raises(ValueError, match="shape"):
+        unflatten(st2, {**flat, "params/pi_out/bias": np.zeros(3, np.float32)})
+    with pytest.raises(ValueError, match="unexpected"):
+        unflatten(st2, {**flat, "params/extra": np.zeros(1, np.float32)})
+
+
+def test_mover_perturbation_delays_holds_and_repeats():
+    B, D = 3, 4
+    a = selfplay.init_augment(B, 2, D, 3, 3)
+    obs = lambda t: jnp.full((B, 2), float(t))
+    a = _perceive_fixed(a, obs(0), jnp.ones(B, bool), delay=[0, 2, 1], hold=[1, 1, 2])
+    seen = [np.asarray(a.seen[:, 0])]
+    for t in range(1, 6):
+        a = a.replace(t=a.t + 1)
+        a = selfplay._perceive(a, obs(t), jnp.zeros(B, bool), jax.random.key(t))
+        seen.append(np.asarray(a.seen[:, 0]))
+    seen = np.stack(seen)  # [t, slot]
+    np.testing.assert_array_equal(seen[:, 0], [0, 1, 2, 3, 4, 5])        # no delay
+    np.testing.assert_array_equal(seen[:, 1], [0, 0, 0, 1, 2, 3])        # 2 steps old (first obs before)
+    np.testing.assert_array_equal(seen[:, 2], [0, 0, 1, 1, 3, 3])        # 1 step old, refreshed every 2
+
+
+def _perceive_fixed(a, obs, start, delay, hold):
+    a = selfplay._perceive(a, obs, start, jax.random.key(0))
+    a = a.replace(delay=jnp.asarray(delay), hold=jnp.asarray(hold))
+    buf = jnp.broadcast_to(obs[:, None, :], a.buf.shape)
+    return a.replace(buf=buf, seen=obs)
+
+
+def _state(run: pathlib.Path):
+    try:
+        return json.loads((run / "state.json").read_text())
+    except (OSError, json.JSONDecodeError):
+        return None
+
+
+def test_killed_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates(tmp_path):
+    text = (ROOT / "configs" / "smoke.toml").read_text().replace("train_env_steps = 256", "train_env_steps = 640")
+    cfg = tmp_path / "smoke.toml"
+    cfg.write_text(text)
+    run = tmp_path / "run"
+    env = {**os.environ, "GRASPARL_INJECT_NAN_AT": "1", "GRASPARL_JAX_CACHE": str(tmp_path / "jax_cache")}
+    p = subprocess.Popen(GRASPARL + ["train", "--config", str(cfg), "--out", str(run), "--quiet"], cwd=ROOT, env=env,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    killed_at = None
+    deadline = time.time() + 500
+    while time.time() < deadline and p.poll() is None:
+        st = _state(run)
+        if st and st["phase"] == "train" and st["iteration"] >= 6:
+            p.send_signal(signal.SIGKILL)
+            killed_at = st
+            break
+        time.sleep(0.02)
+    out, err = p.communicate(timeout=60)
+    assert killed_at is not None, f"run ended before the kill: {out}\n{err}"
+    committed = _state(run)
+    assert committed["phase"] == "train" and committed["iteration"] >= 6
+    pool_at_kill = committed["pools"][0]
+    assert pool_at_kill["members"], "snapshots every 2 iterations"
+    # the rollback happened before the kill: metrics say so, and iteration 1 was redone
+    events = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
+    assert any(e.get("event") == "rollback" and e["at_iteration"] == 1 for e in events)
+    assert committed["rollbacks"] == 1
+
+    r = _run(["train", "--out", str(run), "--resume", "--json"], env=env)
+    assert r.returncode == 0, r.stderr
+    summary = json.loads(r.stdout)
+    assert summary["finished"] and summary["phase"] == "done" and summary["env_steps"] == 640 + 128
+    final = _state(run)
+    pool = final["pools"][0]
+    # 20 training iterations, a snapshot every 2: 10 members made, the newest 3 kept, none twice
+    assert pool["next_id"] == 10 and [m["id"] for m in pool["members"]] == [7, 8, 9]
+    assert [m["iteration"] for m in pool["members"]] == [16, 18, 20]
+    assert any(m["games"] > 0 for m in pool["members"])  # finetuning played them
+    # members made before the kill kept their identity (env steps, iteration) across the resume
+    before = {m["id"]: m for m in pool_at_kill["members"]}
+    for m in pool["members"]:
+        if m["id"] in before:
+            assert (m["env_steps"], m["iteration"]) == (before[m["id"]]["env_steps"], before[m["id"]]["iteration"])
+    # metrics: every training and finetuning iteration exactly once, env steps increasing
+    lines = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
+    its = [(m["phase"], m["iteration"]) for m in lines if "event" not in m]
+    assert its == [("train", i) for i in range(1, 21)] + [("finetune", i) for i in range(1, 5)]
+    steps = [m["env_steps"] for m in lines if "event" not in m]
+    assert steps == sorted(steps) and len(set(steps)) == len(steps)
+    assert all(np.isfinite(m["robot_policy_loss"]).all() for m in lines if "event" not in m)
+    assert (run / "policies" / "robot.safetensors").exists()
+    assert sorted(p.name for p in (run / "pool" / "0").iterdir()) == [m["file"] for m in pool["members"]]
+    listing = _run(["pool", "list", str(run)])
+    assert listing.returncode == 0 and "3 of 3 members" in listing.stdout and "mover_00009" in listing.stdout
+    # a finished run refuses a fresh start in the same folder
+    again = _run(["train", "--config", str(cfg), "--out", str(run)])
+    assert again.returncode != 0 and "--resume" in again.stderr
