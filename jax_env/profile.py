@@ -5,7 +5,8 @@
 Prints one JSON object: seconds per control step of bare physics (10 MJX steps), physics
 without sensors, with fewer solver iterations, the environment's own physics step (with the
 per-environment object), and the game logic before (controls, IK, movers) and after
-(observations, rewards, auto-reset) physics.
+(observations, rewards, auto-reset) physics; and the physics step again after `--settle`
+random steps, when contacts are active.
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ def _physics(m: mujoco.MjModel, batch: int, substeps: int):
     return jax.jit(run), d
 
 
-def profile(batch: int) -> dict[str, dict[str, float]]:
+def profile(batch: int, settle: int = 0) -> dict[str, dict[str, float]]:
     cfg = EnvConfig()
     out: dict[str, dict[str, float]] = {}
     m = scene.load_model()
@@ -74,14 +75,25 @@ def profile(batch: int) -> dict[str, dict[str, float]]:
     res = step(s.phys, ctrl, gm.obj_id)
     post = jax.jit(env._post)
     out["game_post"] = _time(lambda g: post(g, *res[1:]), gm)
+    if settle:
+        # the same physics step once objects rest on the plate and the robot moves: contacts
+        # are active and the constraint solver runs its iterations
+        def body(s, k):
+            return env._step_mjx(s, jax.random.uniform(k, (batch, 5), minval=-1, maxval=1), None, scripted=True), ()
+
+        s = jax.jit(lambda s: jax.lax.scan(body, s, jax.random.split(jax.random.key(1), settle))[0])(s)
+        gm, ctrl = pre(s.game)
+        out["physics_env_backend_settled"] = _time(lambda p: step(p, ctrl, gm.obj_id), s.phys)
     return out
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--batch", type=int, default=4096)
-    print(json.dumps({"device": jax.devices()[0].device_kind, "batch": ap.parse_args().batch,
-                      "parts": profile(ap.parse_args().batch)}, indent=1))
+    ap.add_argument("--settle", type=int, default=20, help="random steps before the settled physics timing (0: skip)")
+    a = ap.parse_args()
+    print(json.dumps({"device": jax.devices()[0].device_kind, "batch": a.batch,
+                      "parts": profile(a.batch, a.settle)}, indent=1))
 
 
 if __name__ == "__main__":
