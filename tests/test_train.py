@@ -98,13 +98,14 @@ def _state(run: pathlib.Path):
         return None
 
 
-def test_killed_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates(tmp_path):
+def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates(tmp_path):
+    """Two robot seeds (vmapped) share one pool (`--population 2`); SIGKILL mid-way, `--resume`."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("train_env_steps = 256", "train_env_steps = 640")
     cfg = tmp_path / "smoke.toml"
     cfg.write_text(text)
     run = tmp_path / "run"
     env = {**os.environ, "GRASPARL_INJECT_NAN_AT": "1", "GRASPARL_JAX_CACHE": str(tmp_path / "jax_cache")}
-    p = subprocess.Popen(GRASPARL + ["train", "--config", str(cfg), "--out", str(run), "--quiet"], cwd=ROOT, env=env,
+    p = subprocess.Popen(GRASPARL + ["train", "--config", str(cfg), "--out", str(run), "--population", "2", "--quiet"], cwd=ROOT, env=env,
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     killed_at = None
     deadline = time.time() + 500
@@ -129,12 +130,16 @@ def test_killed_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates
     r = _run(["train", "--out", str(run), "--resume", "--json"], env=env)
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)
+    # env steps count per seed: each of the two seeds trained for the configured steps
     assert summary["finished"] and summary["phase"] == "done" and summary["env_steps"] == 640 + 128
+    assert len(summary["final_success_rate"]) == 2 and len(summary["selected"]) == 2
     final = _state(run)
     pool = final["pools"][0]
-    # 20 training iterations, a snapshot every 2: 10 members made, the newest 3 kept, none twice
-    assert pool["next_id"] == 10 and [m["id"] for m in pool["members"]] == [7, 8, 9]
-    assert [m["iteration"] for m in pool["members"]] == [16, 18, 20]
+    # 20 training iterations, a snapshot of both seeds' movers every 2: 20 members made into the
+    # one shared pool, the newest 3 kept, none twice
+    assert len(final["pools"]) == 1
+    assert pool["next_id"] == 20 and [m["id"] for m in pool["members"]] == [17, 18, 19]
+    assert [(m["iteration"], m["seed"]) for m in pool["members"]] == [(18, 1), (20, 0), (20, 1)]
     assert any(m["games"] > 0 for m in pool["members"])  # finetuning played them
     # members made before the kill kept their identity (env steps, iteration) across the resume
     before = {m["id"]: m for m in pool_at_kill["members"]}
@@ -148,10 +153,11 @@ def test_killed_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates
     steps = [m["env_steps"] for m in lines if "event" not in m]
     assert steps == sorted(steps) and len(set(steps)) == len(steps)
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in lines if "event" not in m)
-    assert (run / "policies" / "robot.safetensors").exists()
+    assert all((run / "policies" / f).exists() for f in ("robot.safetensors", "robot_seed0.safetensors",
+                                                             "robot_seed1.safetensors"))
     assert sorted(p.name for p in (run / "pool" / "0").iterdir()) == [m["file"] for m in pool["members"]]
     listing = _run(["pool", "list", str(run)])
-    assert listing.returncode == 0 and "3 of 3 members" in listing.stdout and "mover_00009" in listing.stdout
+    assert listing.returncode == 0 and "3 of 3 members" in listing.stdout and "mover_00019" in listing.stdout
     # a finished run refuses a fresh start in the same folder
     again = _run(["train", "--config", str(cfg), "--out", str(run)])
     assert again.returncode != 0 and "--resume" in again.stderr

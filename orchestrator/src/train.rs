@@ -126,8 +126,10 @@ impl<'py> Run<'py> {
         }
     }
 
+    /// Environment steps of one seed per iteration (the run's step counter: every seed of a
+    /// `--seeds` run trains for the configured steps).
     fn per_iter(&self) -> u64 {
-        self.t.info.env_steps_per_iteration
+        self.cfg.run.batch as u64 * self.cfg.run.unroll as u64
     }
 
     fn phase_iters(&self, phase: Phase) -> u64 {
@@ -238,7 +240,7 @@ impl<'py> Run<'py> {
         };
         bar.set_style(
             ProgressStyle::with_template(
-                "{prefix:>9} [{bar:30}] {human_pos}/{human_len} env steps  {per_sec}  ETA {eta}  {msg}",
+                "{prefix:>9} [{bar:30}] {human_pos}/{human_len} env steps per seed  ETA {eta}  {msg}",
             )
             .unwrap_or_else(|_| ProgressStyle::default_bar())
             .progress_chars("=> "),
@@ -306,7 +308,8 @@ impl<'py> Run<'py> {
             self.st.iteration += 1;
             self.st.env_steps += self.per_iter();
             self.st.steps_per_env += self.cfg.run.unroll as u64;
-            let sps = self.per_iter() as f64 / m.seconds.max(1e-9);
+            // throughput counts every seed's environments
+            let sps = self.t.info.env_steps_per_iteration as f64 / m.seconds.max(1e-9);
             let mut line = json!({"phase": phase, "iteration": self.st.iteration, "env_steps": self.st.env_steps,
                 "gamma_robot": gamma, "lr_robot": lr_r, "seconds": m.seconds, "env_steps_per_s": sps,
                 "wall_s": self.wall()});

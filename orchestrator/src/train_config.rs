@@ -53,9 +53,9 @@ impl Default for RunConfig {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct ScheduleConfig {
-    /// Environment steps (all seeds) of the adversarial or scripted phase.
+    /// Environment steps (per seed) of the adversarial or scripted phase.
     pub train_env_steps: u64,
-    /// Environment steps (all seeds) of finetuning against the pool (0: no finetuning).
+    /// Environment steps (per seed) of finetuning against the pool (0: no finetuning).
     pub finetune_env_steps: u64,
     /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = control steps per environment.
     pub gamma_start: f64,
