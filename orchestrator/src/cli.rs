@@ -125,6 +125,24 @@ pub enum BenchCommand {
     Env(BenchEnvArgs),
     /// Classical controllers' time per environment-step (and Clarabel's solve time).
     Baselines(BenchBaselinesArgs),
+    /// Training throughput: env steps/s of whole iterations (rollout of both agents + updates).
+    Train(BenchTrainArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct BenchTrainArgs {
+    #[arg(long, default_value = "configs/grasparl.toml")]
+    pub config: std::path::PathBuf,
+    /// Environments per seed (overrides the config's run.batch).
+    #[arg(long, value_delimiter = ',')]
+    pub batch: Vec<u32>,
+    /// Timed iterations per batch size (after one compiling iteration).
+    #[arg(long, default_value_t = 5)]
+    pub iterations: u64,
+    #[arg(long)]
+    pub seeds: Option<u32>,
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -454,6 +472,27 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
         }
         Command::EnvCheck(a) => env_check(py, &a),
         Command::Bench { what: BenchCommand::Env(a) } => bench_env(py, &a),
+        Command::Bench { what: BenchCommand::Train(a) } => {
+            if a.iterations == 0 || a.batch.contains(&0) || a.seeds == Some(0) {
+                bail!("--iterations, --batch and --seeds must be positive");
+            }
+            let rows = crate::train::bench_train(py, &a.config, &a.batch, a.iterations, a.seeds)?;
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&rows)?);
+            } else {
+                println!(
+                    "{:<28} {:>6} {:>6} {:>7} {:>12} {:>14} {:>10}",
+                    "device", "seeds", "batch", "unroll", "s/iteration", "env steps/s", "compile s"
+                );
+                for r in &rows {
+                    println!(
+                        "{:<28} {:>6} {:>6} {:>7} {:>12.3} {:>14.0} {:>10.1}",
+                        r.device, r.seeds, r.batch, r.unroll, r.seconds_per_iteration, r.env_steps_per_s, r.compile_s
+                    );
+                }
+            }
+            Ok(0)
+        }
         Command::Bench { what: BenchCommand::Baselines(a) } => {
             if a.batch.is_empty() || a.batch.contains(&0) || a.steps == 0 {
                 bail!("--batch needs positive batch sizes and --steps must be positive");
@@ -534,6 +573,25 @@ mod tests {
             }
             _ => panic!("wrong command"),
         }
+    }
+
+    #[test]
+    fn parses_train_and_pool_commands() {
+        let cli =
+            Cli::try_parse_from(["grasparl", "train", "--config", "c.toml", "--population", "3", "--max-minutes", "9"])
+                .unwrap();
+        match cli.command {
+            Command::Train(a) => {
+                assert_eq!((a.population, a.seeds, a.max_minutes), (Some(3), None, Some(9.0)));
+                assert!(!a.resume);
+            }
+            _ => panic!("wrong command"),
+        }
+        // --seeds (independent runs) and --population (one shared pool) exclude each other
+        assert!(Cli::try_parse_from(["grasparl", "train", "--seeds", "2", "--population", "2"]).is_err());
+        assert!(Cli::try_parse_from(["grasparl", "pool", "list", "runs/x"]).is_ok());
+        let cli = Cli::try_parse_from(["grasparl", "bench", "train", "--batch", "1024,4096"]).unwrap();
+        assert!(matches!(cli.command, Command::Bench { what: BenchCommand::Train(a) } if a.batch == vec![1024, 4096]));
     }
 
     #[test]

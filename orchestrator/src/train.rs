@@ -702,3 +702,65 @@ pub fn pool_list(run: &Path) -> Result<String> {
     }
     Ok(out)
 }
+
+/// One row of `grasparl bench train`.
+#[derive(Debug, Serialize)]
+pub struct TrainBench {
+    pub device: String,
+    pub mode: Mode,
+    pub seeds: u32,
+    pub batch: u32,
+    pub unroll: u32,
+    pub iterations: u64,
+    pub compile_s: f64,
+    pub seconds_per_iteration: f64,
+    /// All seeds' environment steps per second, learning included (median iteration).
+    pub env_steps_per_s: f64,
+}
+
+/// Times whole training iterations (both agents' rollout and updates) of a config's first
+/// phase at each batch size; the first iteration (compilation) is timed apart.
+pub fn bench_train(
+    py: Python<'_>,
+    config: &Path,
+    batches: &[u32],
+    iterations: u64,
+    seeds: Option<u32>,
+) -> Result<Vec<TrainBench>> {
+    let (cfg, _) = load_config(py, config)?;
+    let batches = if batches.is_empty() { vec![cfg.run.batch] } else { batches.to_vec() };
+    let seeds = seeds.unwrap_or(cfg.run.seeds);
+    let phase = if cfg.run.mode == Mode::Adversarial { "adversarial" } else { "scripted" };
+    let mut rows = Vec::new();
+    for b in batches {
+        let tcfg = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": b,
+            "unroll": cfg.run.unroll, "seeds": seeds, "seed": cfg.run.seed});
+        let t = PyTrainer::new(py, &tcfg.to_string())?;
+        t.start(phase, 0)?;
+        let lr = cfg.schedule.learning_rate;
+        let g = (cfg.schedule.gamma_start, cfg.schedule.mover_gamma);
+        let t0 = Instant::now();
+        t.iterate(0, 0, g, (lr, lr))?;
+        let compile_s = t0.elapsed().as_secs_f64();
+        let mut secs: Vec<f64> = Vec::new();
+        for it in 1..=iterations {
+            let t1 = Instant::now();
+            t.iterate(it, 0, g, (lr, lr))?;
+            secs.push(t1.elapsed().as_secs_f64());
+        }
+        secs.sort_by(f64::total_cmp);
+        let med = secs[secs.len() / 2];
+        rows.push(TrainBench {
+            device: t.info.device.clone(),
+            mode: cfg.run.mode,
+            seeds,
+            batch: b,
+            unroll: cfg.run.unroll,
+            iterations,
+            compile_s,
+            seconds_per_iteration: med,
+            env_steps_per_s: t.info.env_steps_per_iteration as f64 / med,
+        });
+    }
+    Ok(rows)
+}
