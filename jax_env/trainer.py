@@ -185,12 +185,16 @@ class Trainer:
         S, B = self.seeds, self.batch
         s = self.env.reset(jax.random.fold_in(jax.random.key(self.seed), 1000 + reset_seed), batch=S * B)
         s = jax.tree.map(lambda x: x.reshape((S, B) + x.shape[1:]), s)
-        mover = {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[phase]
+        mover = self._mover_of(phase)
         aug = self.augment if phase == "finetune" else None
         self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug))(
             s, self.robot, mover) if mover is not None else jax.vmap(lambda e, r: selfplay.init_carry(e, r, None))(
             s, self.robot)
         self.phase = phase
+
+    def _mover_of(self, phase: str) -> LearnerState | None:
+        """The learning mover, none (scripted movers) or the frozen pool opponent."""
+        return {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[phase]
 
     def _iterate_one(self, robot: LearnerState, mover: LearnerState | None, carry: selfplay.Carry, key: jax.Array,
                      gamma_r, gamma_m, lr_r, lr_m, phase: str):
@@ -226,7 +230,7 @@ class Trainer:
         phase_id = PHASES.index(self.phase)
         fold = lambda k: jax.random.fold_in(jax.random.fold_in(jax.random.fold_in(k, phase_id), iteration), attempt)
         keys = jax.vmap(fold)(self.keys)
-        mover = {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[self.phase]
+        mover = self._mover_of(self.phase)
         t0 = time.perf_counter()
         robot, mover, carry, metrics = self._iterate(self.robot, mover, self.carry, keys, jnp.float32(gamma_robot),
                                                      jnp.float32(gamma_mover), jnp.float32(lr_robot),

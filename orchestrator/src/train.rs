@@ -128,6 +128,20 @@ impl<'py> Run<'py> {
 
     /// Environment steps of one seed per iteration (the run's step counter: every seed of a
     /// `--seeds` run trains for the configured steps).
+    /// The learners a checkpoint holds (a scripted run has no mover).
+    fn agents(&self) -> &'static [&'static str] {
+        if self.cfg.run.mode == Mode::Adversarial {
+            &["robot", "mover"]
+        } else {
+            &["robot"]
+        }
+    }
+
+    /// Seed `i`'s robot policy of the candidate kept in `candidates/<dir>/`.
+    fn candidate_path(&self, dir: &str, i: usize) -> PathBuf {
+        self.dir.join("candidates").join(dir).join(format!("{}.safetensors", seed_dir(i)))
+    }
+
     fn per_iter(&self) -> u64 {
         self.cfg.run.batch as u64 * self.cfg.run.unroll as u64
     }
@@ -149,8 +163,7 @@ impl<'py> Run<'py> {
     fn checkpoint(&mut self) -> Result<()> {
         let name = format!("{:012}_{:?}_{}", self.st.env_steps, self.st.phase, self.st.iteration).to_lowercase();
         let dir = self.dir.join("checkpoints").join(&name);
-        let agents: &[&str] = if self.cfg.run.mode == Mode::Adversarial { &["robot", "mover"] } else { &["robot"] };
-        for agent in agents {
+        for agent in self.agents() {
             let maps = self.t.get_state(agent, "full")?;
             for (i, m) in maps.iter().enumerate() {
                 save_map(&dir.join(format!("{}_{agent}.safetensors", seed_dir(i))), m, &HashMap::new())?;
@@ -180,8 +193,7 @@ impl<'py> Run<'py> {
 
     fn restore(&mut self) -> Result<()> {
         let dir = self.dir.join("checkpoints").join(&self.st.checkpoint);
-        let agents: &[&str] = if self.cfg.run.mode == Mode::Adversarial { &["robot", "mover"] } else { &["robot"] };
-        for agent in agents {
+        for agent in self.agents() {
             let maps = (0..self.seeds)
                 .map(|i| load_map(&dir.join(format!("{}_{agent}.safetensors", seed_dir(i)))))
                 .collect::<std::result::Result<Vec<_>, _>>()?;
@@ -360,11 +372,7 @@ impl<'py> Run<'py> {
             let maps = self.t.get_state("robot", "policy")?;
             let dir = format!("{it:08}");
             for (i, map) in maps.iter().enumerate() {
-                save_map(
-                    &self.dir.join("candidates").join(&dir).join(format!("{}.safetensors", seed_dir(i))),
-                    map,
-                    &HashMap::new(),
-                )?;
+                save_map(&self.candidate_path(&dir, i), map, &HashMap::new())?;
             }
             self.st.candidates.retain(|c| c.dir != dir);
             self.st.candidates.push(Candidate { iteration: it, env_steps: self.st.env_steps, dir });
@@ -424,14 +432,12 @@ impl<'py> Run<'py> {
     }
 
     /// Scores every candidate on the selection slots; each seed keeps its best.
-    fn select(&mut self, bar_quiet: bool) -> Result<()> {
+    fn select(&mut self) -> Result<()> {
         let slots = self.selection_slots()?;
         let mut best: Vec<Selected> = vec![Selected { candidate: None, success_rate: -1.0 }; self.seeds];
         for (ci, c) in self.st.candidates.iter().enumerate() {
             let maps = (0..self.seeds)
-                .map(|i| {
-                    load_map(&self.dir.join("candidates").join(&c.dir).join(format!("{}.safetensors", seed_dir(i))))
-                })
+                .map(|i| load_map(&self.candidate_path(&c.dir, i)))
                 .collect::<std::result::Result<Vec<_>, _>>()?;
             let r = self.t.evaluate(Some(&maps), &slots, self.cfg.run.seed)?;
             for (i, b) in best.iter_mut().enumerate() {
@@ -441,7 +447,7 @@ impl<'py> Run<'py> {
                     *b = Selected { candidate: Some(ci), success_rate: sr };
                 }
             }
-            if !bar_quiet {
+            if !self.quiet {
                 let srs: Vec<String> = (0..self.seeds).map(|i| format!("{:.2}", rate(&r.success[i]))).collect();
                 eprintln!("selection: candidate at iteration {} SR [{}]", c.iteration, srs.join(", "));
             }
@@ -454,9 +460,7 @@ impl<'py> Run<'py> {
         let mut maps = Vec::new();
         for (i, s) in self.st.selected.iter().enumerate() {
             let c = &self.st.candidates[s.candidate.context("no candidate selected")?];
-            maps.push(load_map(
-                &self.dir.join("candidates").join(&c.dir).join(format!("{}.safetensors", seed_dir(i))),
-            )?);
+            maps.push(load_map(&self.candidate_path(&c.dir, i))?);
         }
         self.t.set_state("robot", &maps, "policy")
     }
@@ -518,6 +522,15 @@ fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
     Ok(())
 }
 
+/// The Python trainer's settings (JSON) for a config at `batch` environments per seed.
+fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32) -> String {
+    let f = &cfg.finetune;
+    json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
+        "seeds": seeds, "seed": cfg.run.seed, "train_patterns": ["line", "sine", "circle"],
+        "augment": [f.max_delay, f.max_hold, f.max_repeat]})
+    .to_string()
+}
+
 /// Summary of a finished (or stopped) run, printed and kept as `summary.json`.
 #[derive(Debug, Serialize)]
 pub struct TrainSummary {
@@ -575,11 +588,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         write_atomic(&saved, effective.as_bytes())?;
     }
     let seeds = cfg.run.seeds as usize;
-    let f = &cfg.finetune;
-    let tcfg = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": cfg.run.batch,
-        "unroll": cfg.run.unroll, "seeds": seeds, "seed": cfg.run.seed, "train_patterns": ["line", "sine", "circle"],
-        "augment": [f.max_delay, f.max_hold, f.max_repeat]});
-    let t = PyTrainer::new(py, &tcfg.to_string())?;
+    let t = PyTrainer::new(py, &trainer_config(&cfg, cfg.run.batch, cfg.run.seeds))?;
     let n_pools = if cfg.run.population { 1 } else { seeds };
     let st = if a.resume {
         let st: RunState = load_json(&dir.join("state.json"))?;
@@ -646,7 +655,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                 run.checkpoint()?;
             }
             Phase::Selection => {
-                run.select(quiet)?;
+                run.select()?;
                 run.load_selected()?;
                 let ft = run.cfg.schedule.finetune_env_steps > 0;
                 run.st.phase = if ft { Phase::Finetune } else { Phase::Done };
@@ -733,9 +742,7 @@ pub fn bench_train(
     let phase = if cfg.run.mode == Mode::Adversarial { "adversarial" } else { "scripted" };
     let mut rows = Vec::new();
     for b in batches {
-        let tcfg = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": b,
-            "unroll": cfg.run.unroll, "seeds": seeds, "seed": cfg.run.seed});
-        let t = PyTrainer::new(py, &tcfg.to_string())?;
+        let t = PyTrainer::new(py, &trainer_config(&cfg, b, seeds))?;
         t.start(phase, 0)?;
         let lr = cfg.schedule.learning_rate;
         let g = (cfg.schedule.gamma_start, cfg.schedule.mover_gamma);
