@@ -21,11 +21,11 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import game, objects
-from .commands import resolve_backend
+from . import game, learner, objects, selfplay
+from .commands import device_name, resolve_backend
 from .config import EnvConfig, PATTERNS, TEST_PATTERNS
 from .env import Env, State
-from .scene import Layout, quat_to_mat
+from .scene import PLATE_BASE, Layout, quat_to_mat
 
 BACKEND_KEYS = {"backend", "env", "trajectories", "nthread"}
 
@@ -55,6 +55,10 @@ class Backend:
                        nthread=cfg.get("nthread"))
         self.state: State | None = None
         self._rows = jax.jit(_rows)
+        half = jnp.asarray(self.env.statics.half)
+        self._poses = jax.jit(lambda g: jnp.concatenate([
+            g.qpos[:, Layout.plate_q][:, :2] + jnp.asarray(PLATE_BASE), g.qpos[:, Layout.plate_q][:, 2:3],
+            g.qpos[:, Layout.obj_quat], half[g.obj_id]], 1))
 
     # --------------------------------------------------------------- what Rust asks once
     def info(self) -> str:
@@ -62,7 +66,7 @@ class Backend:
         c = self.cfg
         return json.dumps({
             "backend": self.backend,
-            "device": jax.devices()[0].device_kind,
+            "device": device_name(),
             "objects": list(objects.NAMES),
             "patterns": list(PATTERNS),
             "max_steps": c.max_steps,
@@ -95,6 +99,61 @@ class Backend:
         return (np.asarray(self._rows(g), np.float64).tolist(), np.asarray(g.done).tolist(),
                 np.asarray(g.success).tolist(), np.asarray(s.final_t).tolist(),
                 np.asarray(g.fell).tolist(), np.asarray(g.collided).tolist())
+
+
+    def poses(self) -> list[list[float]]:
+        """For recordings, per slot: plate x, y (world) and yaw, the object's quaternion (w, x,
+        y, z) and half extents."""
+        if self.state is None:
+            raise RuntimeError("poses before reset")
+        return np.asarray(self._poses(self.state.game), np.float64).tolist()
+
+    def policy_trace(self, learner_json: str, policy: Any, seed: int, obj: int, pattern: int,
+                     ratio_lo: float, ratio_hi: float) -> tuple[list[list[float]], bool]:
+        """One episode of an RL policy, for a recording: per step the baseline observation row
+        followed by `poses()`'s row, from the reset `reset(seed, [obj], ...)` gives; and whether
+        it succeeded. (The step that ends the episode shows the next episode's reset state, so
+        it is not in the trace.)"""
+        from .trainer import policy_from_map
+
+        robot = policy_from_map(learner_json, policy, game.OBS_ROBOT, 5)
+        rows = self.reset(seed, [obj], [pattern], [ratio_lo], [ratio_hi])
+        trace = [rows[0] + self.poses()[0]]
+        carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1)
+        done = jnp.ones(1, bool)
+        act = jax.jit(lambda c, o, d, k: learner.act(robot, c, o, d, k, deterministic=True))
+        key = jax.random.fold_in(jax.random.key(seed), 7)
+        for k in jax.random.split(key, self.cfg.max_steps):
+            carry, out = act(carry, self.state.game.obs_robot, done, k)
+            self.state = self.env.step(self.state, out["action"])
+            done = self.state.game.done
+            if bool(done[0]):
+                return trace, bool(self.state.game.success[0])
+            trace.append(np.asarray(self._rows(self.state.game), np.float64)[0].tolist() + self.poses()[0])
+        return trace, False
+
+    def evaluate_policy(self, learner_json: str, policy: Any, seed: int, objects_: Sequence[int],
+                        patterns: Sequence[int], ratio_lo: Sequence[float], ratio_hi: Sequence[float]) -> str:
+        """The first episode of each slot with an RL robot policy (deterministic), from the same
+        reset as `reset(seed, ...)` gives the baselines, so every method meets the same
+        episodes. Returns JSON lists per slot: success, length, collided, fell."""
+        from .trainer import policy_from_map
+
+        n = len(objects_)
+        if not (len(patterns) == len(ratio_lo) == len(ratio_hi) == n) or n == 0:
+            raise ValueError("evaluate_policy needs one object, pattern and speed interval per slot")
+        robot = policy_from_map(learner_json, policy, game.OBS_ROBOT, 5)
+        cells = self.env.cells(n, obj=list(objects_), pattern=list(patterns), ratio=(ratio_lo, ratio_hi))
+        s = self.env.reset(jax.random.key(seed), cells=cells)
+        key = jax.random.fold_in(jax.random.key(seed), 7)
+        if self.backend == "mjx":
+            f = jax.jit(lambda r, s, k: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps))
+            r = f(robot, s, key)
+        else:
+            r = selfplay.evaluate(self.env, robot, s, key, self.cfg.max_steps)
+        r = jax.device_get(r)
+        return json.dumps({k: np.asarray(r[k]).astype(int if k == "length" else bool).tolist()
+                           for k in ("success", "length", "collided", "fell")})
 
 
 def _shapes(o: objects.YcbObject) -> list[dict[str, Any]]:

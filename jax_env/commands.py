@@ -138,6 +138,13 @@ def figure_patterns(out: str = "docs/patterns.png", episodes: int = 6, seed: int
     return json.dumps({"out": str(path)})
 
 
+def figure_curves(runs: list[list[str]], out: str = "docs/learning_curve.png") -> str:
+    from .figures import curves_figure
+
+    path = curves_figure([(label, run) for label, run in runs], out)
+    return json.dumps({"out": str(path)})
+
+
 def train_predictor(out: str = "baselines/models", steps: int = 3000, seed: int = 0) -> str:
     from . import predictor
 

@@ -141,7 +141,8 @@ class Env:
         # keep this transition's rewards and flags; take the next episode's state where done
         fresh = fresh.replace(reward_robot=gm.reward_robot, reward_mover=gm.reward_mover,
                               terminated=gm.terminated, truncated=gm.truncated, success=gm.success,
-                              fell=gm.fell, collided=gm.collided, in_box=gm.in_box, d12=gm.d12)
+                              fell=gm.fell, collided=gm.collided, in_box=gm.in_box, d12=gm.d12,
+                              diverged=gm.diverged)
         new = jax.tree.map(lambda a, b: jnp.where(_bcast(done, a), a, b), fresh, gm)
         new = new.replace(key=jax.vmap(lambda k: jax.random.split(k)[1])(gm.key))
         return new, gm.obs_robot, gm.obs_mover, gm.t

@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import os
 import pathlib
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -15,6 +16,17 @@ from .config import EnvConfig, PATTERNS
 from .env import Env
 from .files import write_atomic
 from .scene import PLATE_BASE, Layout
+
+
+def _save(fig: Any, out: str | os.PathLike) -> pathlib.Path:
+    """Writes a matplotlib figure atomically, in the format of the file's suffix."""
+    import matplotlib.pyplot as plt
+
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=110, format=pathlib.Path(out).suffix.lstrip(".") or "png")
+    plt.close(fig)
+    return write_atomic(out, buf.getvalue())
 
 
 def pattern_tracks(env: Env, pattern: str, episodes: int, seed: int, ratio=(0.3, 0.5)) -> np.ndarray:
@@ -64,8 +76,48 @@ def patterns_figure(out: str | os.PathLike, episodes: int = 6, seed: int = 0) ->
         ax.set_ylabel("x (m) from robot base")
     fig.suptitle(f"Plate trajectories of the scripted movers (top view, {episodes} episodes each, "
                  f"speed ratio 0.3-0.5, dots = start, dashed = mover area), executed in the physics", fontsize=10)
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, dpi=110, format=pathlib.Path(out).suffix.lstrip(".") or "png")
-    plt.close(fig)
-    return write_atomic(out, buf.getvalue())
+    return _save(fig, out)
+
+
+def read_curve(run: str | os.PathLike) -> dict:
+    """The `monitor` events of a run's metrics.jsonl: test-pattern success rate (mean over the
+    run's seeds) against env steps per seed, with the device and wall time."""
+    path = pathlib.Path(run) / "metrics.jsonl"
+    if not path.is_file():
+        raise FileNotFoundError(f"{path}: no metrics (is {run} a training run folder?)")
+    import json
+
+    mon = [e for e in map(json.loads, path.read_text().splitlines()) if e.get("event") == "monitor"]
+    if not mon:
+        raise ValueError(f"{path}: no monitor events (set [monitor] every > 0 in the config)")
+    return {"env_steps": np.array([e["env_steps"] for e in mon]),
+            "success": np.array([np.mean(e["test_success_rate"]) for e in mon]),
+            "phase": [e["phase"] for e in mon], "wall_s": mon[-1]["wall_s"],
+            "device": mon[-1].get("device", "?"), "episodes": mon[-1]["episodes"],
+            "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"]}
+
+
+def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike) -> pathlib.Path:
+    """Success rate on the test patterns against env steps, one line per (label, run folder)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(7, 4.2))
+    curves = [(label, read_curve(run)) for label, run in runs]
+    for k, (label, c) in enumerate(curves):
+        ax.plot(c["env_steps"] / 1e6, c["success"], "-o", ms=3, color=f"C{k}",
+                label=f"{label} ({c['wall_s'] / 60:.1f} min on {c['device']})")
+        ft = [i for i, p in enumerate(c["phase"]) if p == "finetune"]
+        if ft:
+            ax.axvline(c["env_steps"][ft[0]] / 1e6, color=f"C{k}", ls=":", lw=0.8)
+    c0 = curves[0][1]
+    ax.set_xlabel("environment steps per seed (millions)")
+    ax.set_ylabel("success rate")
+    ax.set_ylim(-0.02, 1.02)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="upper left")
+    ax.set_title(f"Test patterns ({', '.join(p.replace('_', ' ') for p in c0['patterns'])}), speed ratio "
+                 f"{c0['speed_ratio'][0]:g}-{c0['speed_ratio'][1]:g}, {c0['episodes']} first episodes "
+                 f"over 6 objects", fontsize=9)
+    return _save(fig, out)

@@ -21,6 +21,7 @@ from .scene import CONTACT_SENSORS, Chain, Layout, PLATE_BASE, quat_to_mat, rot_
 OBS_ROBOT = 37   # tcp pos (3) + rot6d (6) + 9 keypoints in the TCP frame (27) + jaw opening (1)
 OBS_MOVER = 40   # tcp pose in the plate frame (9) + 9 keypoints in the plate frame (27) + plate pose (4)
 R_DOWN = np.diag([1.0, -1.0, -1.0])  # tool pointing down, yaw 0
+MAX_QVEL = 100.0  # m/s or rad/s: beyond this the simulation has diverged (the arm moves < 3 rad/s)
 CORNERS = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)] + [[0, 0, 0]], float)
 OPEN, CLOSED = 0.04, 0.0
 
@@ -74,6 +75,7 @@ class Game:
     collided: jax.Array
     in_box: jax.Array
     d12: jax.Array
+    diverged: jax.Array      # the physics blew up this step (episode truncated, rewards zero)
 
     @property
     def done(self) -> jax.Array:
@@ -248,16 +250,26 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, grip: jax.Array, c_any: ja
 
 def advance(st: Statics, g: Game, qpos: jax.Array, qvel: jax.Array, c_any: jax.Array,
             c_last: jax.Array) -> Game:
-    """After physics: observations, rewards, termination; t + 1."""
+    """After physics: observations, rewards, termination; t + 1.
+
+    A diverged simulation (non-finite or absurd velocities: rare, but 4096 environments × 10
+    substeps make rare events certain) truncates its episode with zero rewards and the last
+    finite state, so one environment cannot poison the batch's update; `diverged` counts it."""
+    ok = jnp.all(jnp.isfinite(qpos)) & jnp.all(jnp.isfinite(qvel)) & (jnp.max(jnp.abs(qvel)) < MAX_QVEL)
+    qpos, qvel = jnp.where(ok, qpos, g.qpos), jnp.where(ok, qvel, 0.0)
     obs_r, obs_m, geo = observe(st, qpos, g.obj_id)
     r = rewards(st.cfg, geo, g.obj_z0, g.grip, c_any, c_last, st.layout.plate_top)
     t = g.t + 1
-    terminated = r["success"] | r["fell"]
+    success = r["success"] & ok
+    terminated = success | (r["fell"] & ok)
+    zero = jnp.zeros((), jnp.float32)
     return g.replace(
         qpos=qpos, qvel=qvel, contact_any=c_any, contact_last=c_last, t=t,
-        obs_robot=obs_r, obs_mover=obs_m, reward_robot=r["r1"], reward_mover=r["r2"],
-        terminated=terminated, truncated=(t >= st.cfg.max_steps) & ~terminated,
-        success=r["success"], fell=r["fell"], collided=r["collided"], in_box=r["in_box"], d12=r["d12"])
+        obs_robot=obs_r, obs_mover=obs_m, reward_robot=jnp.where(ok, r["r1"], zero),
+        reward_mover=jnp.where(ok, r["r2"], zero), terminated=terminated,
+        truncated=((t >= st.cfg.max_steps) | ~ok) & ~terminated,
+        success=success, fell=r["fell"] & ok, collided=r["collided"], in_box=r["in_box"], d12=r["d12"],
+        diverged=~ok)
 
 
 # ----------------------------------------------------------------------------- reset
@@ -291,4 +303,4 @@ def reset(st: Statics, key: jax.Array, cell: Cell, n_objects: jax.Array,
         obj_id=obj, ratio=ratio, t=jnp.asarray(0, jnp.int32), cmd_pos=geo["tcp"], cmd_yaw=z,
         q_ik=st.q_home, grip=jnp.ones((), jnp.float32), obj_z0=z0, mover=mst, cell=cell, key=key,
         obs_robot=obs_r, obs_mover=obs_m, reward_robot=z, reward_mover=z, terminated=f, truncated=f,
-        success=f, fell=f, collided=f, in_box=f, d12=z)
+        success=f, fell=f, collided=f, in_box=f, d12=z, diverged=f)

@@ -113,7 +113,8 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
                "mover": mo if train_mover else None,
                "r_r": ng.reward_robot, "r_m": ng.reward_mover, "term": ng.terminated, "trunc": ng.truncated,
                "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0),
-               "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0)}
+               "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0),
+               "diverged": ng.diverged}
         nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
                    ret_mover=jnp.where(done, 0.0, ret_m), aug=aug)
         return nc, out
@@ -135,29 +136,44 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
     stats = {"episodes": n_done, "success_rate": o["success"].sum() / episodes,
              "episode_length": o["length"].sum() / episodes,
              "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
-             "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean()}
+             "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean(),
+             "diverged": o["diverged"].sum()}
     return c_end, seg_r, seg_m, stats
+
+
+def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array) -> tuple:
+    s, rc, done_prev, finished, success, length, coll, fell = c
+    rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
+    s = env._step_mjx(s, ro["action"], None, scripted=True) if env.backend.name == "mjx" else env.step(s, ro["action"])
+    g = s.game
+    done = g.terminated | g.truncated
+    live = ~finished
+    first = live & done
+    return (s, rc, done, finished | done, success | (first & g.success), jnp.where(first, s.final_t, length),
+            coll | (live & g.collided), fell | (first & g.fell))
 
 
 def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int) -> dict[str, jax.Array]:
     """The first episode of every slot with the deterministic robot policy against the slots'
-    scripted movers: success, length, collision and fall-off per slot (jit with `steps` static)."""
+    scripted movers: success, length, collision and fall-off per slot.
+
+    On MJX the whole evaluation is one `lax.scan` (jit it with `steps` static); on the native
+    CPU backend the physics is C code outside JAX, so the steps run as a Python loop of policy
+    calls (op by op: small next to the physics) and native physics steps, ending early once
+    every slot has finished."""
     B = s.game.t.shape[0]
     carry0 = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], B)
     f = jnp.zeros(B, bool)
     init = (s, carry0, jnp.ones(B, bool), f, f, jnp.zeros(B, jnp.int32), f, f)
-
-    def step(c, k):
-        s, rc, done_prev, finished, success, length, coll, fell = c
-        rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
-        s = env._step_mjx(s, ro["action"], None, scripted=True)
-        g = s.game
-        done = g.terminated | g.truncated
-        live = ~finished
-        first = live & done
-        return (s, rc, done, finished | done, success | (first & g.success), jnp.where(first, s.final_t, length),
-                coll | (live & g.collided), fell | (first & g.fell)), ()
-
-    (s, _, _, finished, success, length, coll, fell), _ = jax.lax.scan(step, init, jax.random.split(key, steps))
+    keys = jax.random.split(key, steps)
+    if env.backend.name == "mjx":
+        c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k), ()), init, keys)
+    else:
+        c = init
+        for k in keys:
+            c = _eval_step(env, robot, c, k)
+            if bool(c[3].all()):
+                break
+    _, _, _, finished, success, length, coll, fell = c
     return {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
             "collided": coll, "fell": fell}

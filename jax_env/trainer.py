@@ -107,6 +107,14 @@ def from_map(m: Map) -> dict[str, np.ndarray]:
     return out
 
 
+def policy_from_map(learner_json: str, m: Map, obs_dim: int, act_dim: int) -> LearnerState:
+    """A policy file's parameters (a `policy` map: params and observation statistics) in a
+    learner built from its config (the file's `learner` metadata)."""
+    cfg = LearnerConfig.from_dict(json.loads(learner_json or "{}"))
+    template = learner.init(jax.random.key(0), cfg, obs_dim, act_dim)
+    return unflatten(template, from_map(m), POLICY_PREFIXES)
+
+
 def _stack(trees: list[Any]) -> Any:
     return jax.tree.map(lambda *xs: jnp.stack(xs), *trees)
 
@@ -203,8 +211,11 @@ class Trainer:
         robot = learner.set_learning_rate(robot, lr_r)
         carry, seg_r, seg_m, stats = selfplay.rollout(self.env, robot, mover, carry, k_roll, self.unroll,
                                                       train_mover=train_mover)
+        # where a non-finite update came from: the rollout (physics, observations) or the learner
+        rollout_ok = _all_finite((seg_r.obs, seg_r.reward, seg_r.value, seg_r.logp, seg_r.raw))
         robot, m_r = learner.update(robot, seg_r, k_r, gamma_r)
-        metrics = {**stats, **{f"robot_{k}": v for k, v in m_r.items()}}
+        metrics = {**stats, **{f"robot_{k}": v for k, v in m_r.items()},
+                   "rollout_nonfinite": (~rollout_ok).astype(jnp.float32)}
         finite = _all_finite(robot.params) & _all_finite(m_r)
         if train_mover:
             mover = learner.set_learning_rate(mover, lr_m)

@@ -163,3 +163,18 @@ def test_robot_stays_in_its_area(native_env):
         s = env.step(s, a)
         cmd = np.asarray(s.game.cmd_pos)
         assert np.all(cmd >= lo - 1e-6) and np.all(cmd <= hi + 1e-6)
+
+
+def test_diverged_physics_truncates_the_episode_with_zero_rewards(native_env):
+    env = native_env
+    s = env.reset(jax.random.key(0), batch=1)
+    g = jax.tree.map(lambda x: x[0], s.game)
+    c = jnp.zeros(len(game.CONTACT_SENSORS), bool)
+    for qpos, qvel in [(g.qpos.at[0].set(jnp.nan), g.qvel), (g.qpos, g.qvel.at[3].set(1e4))]:
+        n = game.advance(env.statics, g, qpos, qvel, c, c)
+        assert bool(n.diverged) and bool(n.truncated) and not bool(n.terminated) and not bool(n.success)
+        assert float(n.reward_robot) == 0.0 and float(n.reward_mover) == 0.0
+        assert np.isfinite(np.asarray(n.obs_robot)).all() and np.isfinite(np.asarray(n.obs_mover)).all()
+        np.testing.assert_array_equal(np.asarray(n.qpos), np.asarray(g.qpos))  # the last finite state
+    n = game.advance(env.statics, g, g.qpos, g.qvel, c, c)
+    assert not bool(n.diverged) and not bool(n.truncated)

@@ -153,6 +153,11 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     steps = [m["env_steps"] for m in lines if "event" not in m]
     assert steps == sorted(steps) and len(set(steps)) == len(steps)
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in lines if "event" not in m)
+    # the learning curve: test-pattern evaluations every 4 iterations of each phase, once each
+    mon = [m for m in lines if m.get("event") == "monitor"]
+    assert [(m["phase"], m["iteration"]) for m in mon] == [("train", i) for i in (4, 8, 12, 16, 20)] + [("finetune", 4)]
+    assert all(len(m["test_success_rate"]) == 2 and 0 <= min(m["test_success_rate"]) <= max(m["test_success_rate"]) <= 1
+               and list(m["by_pattern"]) == ["arc"] and m["episodes"] == 6 for m in mon)
     assert all((run / "policies" / f).exists() for f in ("robot.safetensors", "robot_seed0.safetensors",
                                                              "robot_seed1.safetensors"))
     assert sorted(p.name for p in (run / "pool" / "0").iterdir()) == [m["file"] for m in pool["members"]]

@@ -257,6 +257,7 @@ pub struct Dgrma {
     pub solves: u32,
     pub solve_failures: u32,
     stall: crate::Stall,
+    target: Option<([f64; 3], f64)>,
 }
 
 fn world(o: &Obs, yaw: f64, p: [f64; 3], local: [f64; 3]) -> [f64; 3] {
@@ -285,6 +286,7 @@ impl Dgrma {
             solves: 0,
             solve_failures: 0,
             stall: crate::Stall::default(),
+            target: None,
         }
     }
 
@@ -398,6 +400,10 @@ impl Controller for Dgrma {
         self.phase.name()
     }
 
+    fn grasp_target(&self) -> Option<([f64; 3], f64)> {
+        self.target
+    }
+
     fn act(&mut self, o: &Obs) -> Action {
         let dt = self.limits.control_dt;
         if o.step == 0 {
@@ -434,6 +440,7 @@ impl Controller for Dgrma {
         let grasp_now = world(o, now.yaw, [now.x, now.y, 0.0], g.pos);
         let grasp_pred = world(o, pr.yaw, [pr.x, pr.y, 0.0], g.pos);
         let yaw_err = self.jaw.error(o, pr.yaw + g.yaw, &self.limits);
+        self.target = Some((grasp_pred, pr.yaw + g.yaw));
         let to_grasp = [grasp_now[0] - o.tcp[0], grasp_now[1] - o.tcp[1], grasp_now[2] - o.tcp[2]];
         let d_grasp = (to_grasp[0].powi(2) + to_grasp[1].powi(2) + to_grasp[2].powi(2)).sqrt();
         let d_xy = (to_grasp[0].powi(2) + to_grasp[1].powi(2)).sqrt();

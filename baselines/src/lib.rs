@@ -222,6 +222,11 @@ pub trait Controller: Send {
     fn phase_name(&self) -> &'static str {
         ""
     }
+    /// The grasp the controller aims at this step (world-frame TCP position, jaw yaw), for
+    /// recordings.
+    fn grasp_target(&self) -> Option<([f64; 3], f64)> {
+        None
+    }
 }
 
 /// Writes a file atomically: a temporary file in the same folder, then a rename.

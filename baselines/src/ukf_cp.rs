@@ -63,6 +63,7 @@ pub struct UkfCp {
     last_err: Option<[f64; 3]>,
     jaw: crate::Jaw,
     stall: crate::Stall,
+    target: Option<([f64; 3], f64)>,
 }
 
 impl UkfCp {
@@ -79,6 +80,7 @@ impl UkfCp {
             last_err: None,
             jaw: crate::Jaw::default(),
             stall: crate::Stall::default(),
+            target: None,
         }
     }
 
@@ -100,6 +102,10 @@ impl UkfCp {
 impl Controller for UkfCp {
     fn phase_name(&self) -> &'static str {
         self.phase.name()
+    }
+
+    fn grasp_target(&self) -> Option<([f64; 3], f64)> {
+        self.target
     }
 
     fn act(&mut self, o: &Obs) -> Action {
@@ -127,6 +133,7 @@ impl Controller for UkfCp {
             o.obj_pos[2] + grasp.pos[2],
         ];
         let yaw_err = self.jaw.error(o, p.yaw + grasp.yaw, &self.limits);
+        self.target = Some((gp, p.yaw + grasp.yaw));
         let target = match self.phase {
             Phase::Track => [gp[0], gp[1], gp[2] + self.cfg.hover],
             Phase::Approach | Phase::Close => gp,

@@ -96,4 +96,63 @@ impl<'py> PyBackend<'py> {
         }
         Ok(StepResult { obs: parse_rows(rows)?, done, success, length, fell, collided })
     }
+
+    /// The first episode of each slot with an RL robot policy, from the same reset as
+    /// `reset(seed, ...)` (so every method meets the same episodes).
+    pub fn evaluate_policy(
+        &self,
+        learner_json: &str,
+        policy: &crate::checkpoint::TensorMap,
+        slots: &crate::eval::Slots,
+        seed: u64,
+    ) -> Result<crate::baseline::Episodes> {
+        #[derive(Deserialize)]
+        struct Out {
+            success: Vec<bool>,
+            length: Vec<u32>,
+            collided: Vec<bool>,
+            fell: Vec<bool>,
+        }
+        let m = crate::trainer::py_map(self.py, policy)?;
+        let args = (learner_json, m, seed, slots.objects.clone(), slots.patterns.clone(), slots.lo.clone(), slots.hi.clone());
+        let text: String = self
+            .obj
+            .call_method1("evaluate_policy", args)
+            .and_then(|x| x.extract())
+            .map_err(|e| py_error(self.py, e, "Backend.evaluate_policy"))?;
+        let o: Out = serde_json::from_str(&text)?;
+        let n = slots.len();
+        if o.success.len() != n {
+            return Err(anyhow!("evaluate_policy returned {} outcomes for {n} slots", o.success.len()));
+        }
+        Ok(crate::baseline::Episodes {
+            object: slots.objects.clone(),
+            success: o.success,
+            length: o.length,
+            fell: o.fell,
+            collided: o.collided,
+            final_phase: vec!["policy"; n],
+        })
+    }
+
+    /// Per slot: plate x, y, yaw, the object's quaternion (w, x, y, z) and half extents.
+    pub fn poses(&self) -> Result<Vec<Vec<f64>>> {
+        self.obj.call_method0("poses").and_then(|x| x.extract()).map_err(|e| py_error(self.py, e, "Backend.poses"))
+    }
+
+    /// One episode of an RL policy in a single slot: per step an observation row followed by a
+    /// `poses()` row, and whether it succeeded.
+    pub fn policy_trace(
+        &self,
+        learner_json: &str,
+        policy: &crate::checkpoint::TensorMap,
+        slot: (usize, usize, f64, f64),
+        seed: u64,
+    ) -> Result<(Vec<Vec<f64>>, bool)> {
+        let m = crate::trainer::py_map(self.py, policy)?;
+        self.obj
+            .call_method1("policy_trace", (learner_json, m, seed, slot.0, slot.1, slot.2, slot.3))
+            .and_then(|x| x.extract())
+            .map_err(|e| py_error(self.py, e, "Backend.policy_trace"))
+    }
 }

@@ -18,6 +18,7 @@ use baselines::{act_batch, write_atomic, Controller, GraspSpec};
 use serde::{Deserialize, Serialize};
 
 use crate::backend::PyBackend;
+use crate::eval::Slots;
 
 /// `configs/baselines.toml`: gains of each baseline (unknown keys are errors).
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
@@ -54,28 +55,15 @@ pub fn sr_ael(success: &[bool], length: &[u32], max_steps: u32) -> (f64, f64) {
     (sr, ael)
 }
 
-/// A slot's plate motion: pattern id and speed interval.
-pub struct Motion {
-    pub pattern: usize,
-    pub lo: f64,
-    pub hi: f64,
-}
-
-pub fn run<C: Controller>(
-    b: &PyBackend<'_>,
-    mut ctrls: Vec<C>,
-    objects: &[usize],
-    motion: &Motion,
-    seed: u64,
-) -> Result<Episodes> {
-    let n = objects.len();
+/// The first episode of every slot (object, pattern, speed interval), one controller each.
+pub fn run<C: Controller>(b: &PyBackend<'_>, mut ctrls: Vec<C>, slots: &Slots, seed: u64) -> Result<Episodes> {
+    let n = slots.len();
     if ctrls.len() != n {
         bail!("{} controllers for {n} environments", ctrls.len());
     }
-    let pats = vec![motion.pattern; n];
-    let mut obs = b.reset(seed, objects, &pats, &vec![motion.lo; n], &vec![motion.hi; n])?;
+    let mut obs = b.reset(seed, &slots.objects, &slots.patterns, &slots.lo, &slots.hi)?;
     let mut ep = Episodes {
-        object: objects.to_vec(),
+        object: slots.objects.clone(),
         success: vec![false; n],
         length: vec![b.info.max_steps; n],
         fell: vec![false; n],

@@ -137,6 +137,15 @@ pub fn load_map(path: &Path) -> Result<TensorMap> {
     Ok(out)
 }
 
+/// The string metadata of a safetensors file (a policy's learner and env config).
+pub fn load_metadata(path: &Path) -> Result<HashMap<String, String>> {
+    let p = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|source| CheckpointError::Io { path: p.clone(), source })?;
+    let (_, meta) =
+        SafeTensors::read_metadata(&bytes).map_err(|e| CheckpointError::Format { path: p, msg: e.to_string() })?;
+    Ok(meta.metadata().clone().unwrap_or_default())
+}
+
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     baselines::write_atomic(path, bytes)
         .map_err(|source| CheckpointError::Io { path: path.display().to_string(), source })

@@ -1,6 +1,6 @@
 //! Command-line interface of `grasparl` and the top-level control of each command.
 
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use pyo3::Python;
 use serde_json::{json, Map, Value};
@@ -37,6 +37,10 @@ pub enum Command {
     Demo(DemoArgs),
     /// Adversarial self-play training: train, select the best robot, finetune against the pool.
     Train(TrainCliArgs),
+    /// The benchmark of SPEC §6: methods × patterns × speed intervals × objects × seeds × episodes.
+    Eval(EvalArgs),
+    /// One episode as a rerun recording (.rrd): gripper path, object pose and box, plate path, grasp.
+    Record(RecordArgs),
     /// Inspect a run's model pool.
     Pool {
         #[command(subcommand)]
@@ -70,6 +74,91 @@ pub struct TrainCliArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// Methods: ukf_cp, dgrma, or the name of an RL policy (`--policy NAME=FILE[,FILE...]`, else
+    /// `policies/NAME/*.safetensors`, one file per seed).
+    #[arg(long, value_delimiter = ',', default_value = "grasparl,vanilla_rl,ukf_cp,dgrma")]
+    pub methods: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "arc,oval,random_waypoint,random_action")]
+    pub patterns: Vec<String>,
+    /// Speed intervals: LO:HI (upper ends from LO to HI in steps of --speed-step; 0.1:1.0 is
+    /// SPEC's ten intervals) or a list of upper ends (0.1,0.3,0.5).
+    #[arg(long, default_value = "0.1:1.0")]
+    pub speed_ratios: String,
+    #[arg(long, default_value_t = 0.1)]
+    pub speed_step: f64,
+    /// Objects (names) or `all`.
+    #[arg(long, default_value = "all")]
+    pub objects: String,
+    #[arg(long, default_value_t = 3)]
+    pub seeds: u32,
+    /// Episodes per seed, pattern, speed interval and object.
+    #[arg(long, default_value_t = 50)]
+    pub episodes: u32,
+    /// Observation mode: `state` (ground truth); `visual` is not implemented yet.
+    #[arg(long, default_value = "state")]
+    pub obs: String,
+    /// RL policy files of a method: NAME=FILE[,FILE...] (one per seed; repeatable).
+    #[arg(long)]
+    pub policy: Vec<String>,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub run: RunOpts,
+    #[arg(long, default_value = "runs/eval/default")]
+    pub out: std::path::PathBuf,
+    /// Continue the evaluation in --out (its protocol.json wins over the command line).
+    #[arg(long)]
+    pub resume: bool,
+    #[arg(long)]
+    pub quiet: bool,
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Where episodes run and how the baselines are set up (shared by `eval` and `record`).
+#[derive(Args, Debug, Clone)]
+pub struct RunOpts {
+    #[arg(long, value_enum, default_value = "auto")]
+    pub backend: Backend,
+    /// Gains of the baselines (TOML; unknown keys are errors).
+    #[arg(long)]
+    pub config: Option<std::path::PathBuf>,
+    /// Folder of cached planning data (DGRMA's grasp database and reachability map).
+    #[arg(long, default_value = "runs/cache")]
+    pub cache: std::path::PathBuf,
+}
+
+impl Default for RunOpts {
+    fn default() -> Self {
+        RunOpts { backend: Backend::Auto, config: None, cache: "runs/cache".into() }
+    }
+}
+
+#[derive(Args, Debug)]
+pub struct RecordArgs {
+    /// ukf_cp, dgrma, or an RL policy's name (with --policy FILE).
+    #[arg(long)]
+    pub method: String,
+    /// The policy file of an RL method.
+    #[arg(long)]
+    pub policy: Option<std::path::PathBuf>,
+    #[arg(long, default_value = "arc")]
+    pub pattern: String,
+    /// A value R, or an interval LO:HI sampled uniformly in (LO, HI].
+    #[arg(long, default_value = "0.3")]
+    pub speed_ratio: String,
+    #[arg(long, default_value = "rubiks_cube")]
+    pub object: String,
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    #[command(flatten)]
+    pub run: RunOpts,
+    #[arg(long, default_value = "runs/record/episode.rrd")]
+    pub out: std::path::PathBuf,
 }
 
 #[derive(Subcommand, Debug)]
@@ -107,14 +196,8 @@ pub struct BaselineArgs {
     pub episodes: usize,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Gains of the baselines (TOML; unknown keys are errors).
-    #[arg(long)]
-    pub config: Option<std::path::PathBuf>,
-    #[arg(long, value_enum, default_value = "auto")]
-    pub backend: Backend,
-    /// Folder of cached planning data (grasp database, reachability map).
-    #[arg(long, default_value = "runs/cache")]
-    pub cache: std::path::PathBuf,
+    #[command(flatten)]
+    pub run: RunOpts,
     #[arg(long)]
     pub json: bool,
 }
@@ -159,6 +242,17 @@ pub struct BenchBaselinesArgs {
 pub enum FigureCommand {
     /// Top view of each scripted motion pattern's plate trajectories.
     Patterns(PatternsArgs),
+    /// Learning curves: test-pattern success rate against env steps of training runs.
+    Curves(CurvesArgs),
+}
+
+#[derive(Args, Debug)]
+pub struct CurvesArgs {
+    /// A run as LABEL=FOLDER (repeat for several runs).
+    #[arg(long = "run", required = true)]
+    pub runs: Vec<String>,
+    #[arg(long, default_value = "docs/learning_curve.png")]
+    pub out: String,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
@@ -325,6 +419,133 @@ fn figure_patterns(py: Python<'_>, a: &PatternsArgs) -> Result<i32> {
     Ok(0)
 }
 
+fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
+    let mut runs = Vec::new();
+    for r in &a.runs {
+        let Some((label, dir)) = r.split_once('=') else { bail!("--run {r}: expected LABEL=FOLDER") };
+        runs.push(json!([label, dir]));
+    }
+    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out})))?;
+    println!("wrote {}", out["out"].as_str().unwrap_or(&a.out));
+    Ok(0)
+}
+
+fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
+    use crate::eval::{eval, parse_intervals, table, Method as EvalMethod, MethodKind, Protocol};
+
+    if a.seeds == 0 || a.episodes == 0 {
+        bail!("--seeds and --episodes must be positive");
+    }
+    let mut policies = std::collections::BTreeMap::new();
+    for p in &a.policy {
+        let Some((name, files)) = p.split_once('=') else { bail!("--policy {p}: expected NAME=FILE[,FILE...]") };
+        let files: Vec<std::path::PathBuf> = files.split(',').map(std::path::PathBuf::from).collect();
+        if let Some(f) = files.iter().find(|f| !f.is_file()) {
+            bail!("--policy {name}: {} does not exist", f.display());
+        }
+        policies.insert(name.to_string(), files);
+    }
+    let mut methods = Vec::new();
+    for m in &a.methods {
+        let kind = match m.as_str() {
+            "ukf_cp" => MethodKind::UkfCp,
+            "dgrma" => MethodKind::Dgrma,
+            name => {
+                let files = match policies.remove(name) {
+                    Some(f) => f,
+                    None => {
+                        let dir = std::path::Path::new("policies").join(name);
+                        let mut f: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
+                            .map(|rd| rd.filter_map(|e| e.ok().map(|e| e.path())).collect())
+                            .unwrap_or_default();
+                        f.retain(|p| p.extension().is_some_and(|e| e == "safetensors"));
+                        f.sort();
+                        if f.is_empty() {
+                            bail!(
+                                "method {name}: not a baseline (ukf_cp, dgrma) and no policy: pass --policy \
+                                 {name}=FILE or put files in {}",
+                                dir.display()
+                            );
+                        }
+                        f
+                    }
+                };
+                if (files.len() as u32) < a.seeds {
+                    bail!("method {name}: {} policy file(s) for --seeds {}", files.len(), a.seeds);
+                }
+                MethodKind::Policy { files }
+            }
+        };
+        methods.push(EvalMethod { name: m.clone(), kind });
+    }
+    if let Some(name) = policies.keys().next() {
+        bail!("--policy {name}: not among --methods");
+    }
+    // `all` stays as it is and means the backend's objects
+    let objects: Vec<String> = a.objects.split(',').map(|s| s.trim().to_string()).collect();
+    let p = Protocol {
+        methods,
+        patterns: a.patterns.clone(),
+        intervals: parse_intervals(&a.speed_ratios, a.speed_step)?,
+        objects,
+        seeds: a.seeds,
+        episodes: a.episodes,
+        seed: a.seed,
+        obs: a.obs.clone(),
+        backend: a.run.backend.name().into(),
+        baselines_config: a.run.config.clone(),
+        cache: a.run.cache.clone(),
+        command: std::env::args().collect::<Vec<_>>().join(" "),
+    };
+    let (summary, wall) = eval(py, p, &a.out, a.resume, a.quiet)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", table(&summary));
+        println!("{:.1} s; results in {}", wall, a.out.display());
+    }
+    Ok(0)
+}
+
+fn record_cmd(py: Python<'_>, a: &RecordArgs) -> Result<i32> {
+    use crate::backend::PyBackend;
+    use crate::baseline::{dgrma_controllers, planning, ukf_cp_controllers, BaselinesConfig};
+    use crate::record::{baseline_episode, policy_episode, write_rrd};
+
+    let (lo, hi) = parse_speed(&a.speed_ratio)?;
+    let cfg = match &a.run.config {
+        Some(p) => BaselinesConfig::load(p)?,
+        None => BaselinesConfig::default(),
+    };
+    let b = PyBackend::new(py, &json!({"backend": a.run.backend.name()}).to_string())?;
+    let slot = (b.object_id(&a.object)?, b.pattern_id(&a.pattern)?, lo, hi);
+    let (frames, success) = match (a.method.as_str(), &a.policy) {
+        ("ukf_cp", _) => {
+            let c = ukf_cp_controllers(&b, &cfg, 1).pop().context("no controller")?;
+            baseline_episode(&b, c, slot, a.seed)?
+        }
+        ("dgrma", _) => {
+            let plan = planning(&b, &cfg.dgrma, &a.run.cache)?;
+            let c = dgrma_controllers(&b, &cfg, &plan, 1).pop().context("no controller")?;
+            baseline_episode(&b, c, slot, a.seed)?
+        }
+        (_, Some(file)) => policy_episode(&b, file, slot, a.seed)?,
+        (m, None) => bail!("--method {m}: not a baseline (ukf_cp, dgrma); an RL method needs --policy FILE"),
+    };
+    let title = format!(
+        "{} on {} at speed ratio {lo}..{hi}, {} (seed {}): {} after {} steps",
+        a.method,
+        a.pattern,
+        a.object,
+        a.seed,
+        if success { "success" } else { "failure" },
+        frames.len()
+    );
+    write_rrd(&a.out, &title, &frames)?;
+    println!("{title}\nwrote {} (view: rerun {})", a.out.display(), a.out.display());
+    Ok(0)
+}
+
 fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
     println!("== oracle grasps (native MuJoCo CPU path) ==");
     let check = EnvCheckArgs {
@@ -336,26 +557,49 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         json: false,
     };
     let code = env_check(py, &check)?;
-    for (method, pattern, ratio) in
-        [(Method::UkfCp, "line", "0.2"), (Method::UkfCp, "arc", "0.1:0.3"), (Method::Dgrma, "arc", "0.1:0.3")]
-    {
-        println!("== {method:?} baseline, {pattern} ==");
-        baseline_cmd(
-            py,
-            &BaselineArgs {
-                method,
-                pattern: pattern.into(),
-                speed_ratio: ratio.into(),
-                object: "all".into(),
-                episodes: 3,
-                seed: 0,
-                config: None,
-                backend: Backend::Auto,
-                cache: "runs/cache".into(),
-                json: false,
-            },
-        )?;
-    }
+    // the reduced benchmark: both baselines and every shipped policy (policies/<name>/)
+    let mut methods = vec!["ukf_cp".to_string(), "dgrma".to_string()];
+    let mut shipped: Vec<String> = std::fs::read_dir("policies")
+        .map(|rd| rd.filter_map(|e| e.ok()).filter(|e| e.path().is_dir()).map(|e| e.file_name().to_string_lossy().into()).collect())
+        .unwrap_or_default();
+    shipped.sort();
+    methods.extend(shipped);
+    println!("== benchmark (reduced protocol): {} ==", methods.join(", "));
+    let out = std::path::Path::new(&a.out).join("eval");
+    let ev = EvalArgs {
+        methods,
+        patterns: ["arc", "oval", "random_waypoint", "random_action"].map(String::from).to_vec(),
+        speed_ratios: "0.1,0.3,0.5".into(),
+        speed_step: 0.1,
+        objects: "all".into(),
+        seeds: 1,
+        episodes: 2,
+        obs: "state".into(),
+        policy: vec![],
+        seed: 0,
+        run: RunOpts::default(),
+        // a finished demo reprints its results; a killed one continues
+        resume: out.join("protocol.json").is_file(),
+        out,
+        quiet: false,
+        json: false,
+    };
+    eval_cmd(py, &ev)?;
+    println!("report: {}", ev.out.join("report.html").display());
+    println!("== a recording ==");
+    record_cmd(
+        py,
+        &RecordArgs {
+            method: "ukf_cp".into(),
+            policy: None,
+            pattern: "arc".into(),
+            speed_ratio: "0.3".into(),
+            object: "rubiks_cube".into(),
+            seed: 0,
+            run: RunOpts::default(),
+            out: std::path::Path::new(&a.out).join("ukf_cp_arc.rrd"),
+        },
+    )?;
     println!("== motion patterns ==");
     figure_patterns(py, &PatternsArgs { out: format!("{}/patterns.png", a.out), episodes: 6, seed: 0 })?;
     Ok(code)
@@ -387,17 +631,18 @@ pub fn parse_speed(s: &str) -> Result<(f64, f64)> {
 
 fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
     use crate::backend::PyBackend;
-    use crate::baseline::{dgrma_controllers, planning, run, sr_ael, ukf_cp_controllers, BaselinesConfig, Motion};
+    use crate::baseline::{dgrma_controllers, planning, run, sr_ael, ukf_cp_controllers, BaselinesConfig};
+    use crate::eval::Slots;
 
     if a.episodes == 0 {
         bail!("--episodes must be positive");
     }
     let (mut lo, mut hi) = parse_speed(&a.speed_ratio)?;
-    let cfg = match &a.config {
+    let cfg = match &a.run.config {
         Some(p) => BaselinesConfig::load(p)?,
         None => BaselinesConfig::default(),
     };
-    let b = PyBackend::new(py, &json!({"backend": a.backend.name()}).to_string())?;
+    let b = PyBackend::new(py, &json!({"backend": a.run.backend.name()}).to_string())?;
     let pattern = if a.pattern == "still" {
         (lo, hi) = (0.0, 0.0);
         b.pattern_id("line")?
@@ -409,14 +654,19 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
     } else {
         a.object.split(',').map(|o| b.object_id(o.trim())).collect::<Result<_>>()?
     };
-    let slots: Vec<usize> = objs.iter().flat_map(|&o| std::iter::repeat_n(o, a.episodes)).collect();
+    let mut slot_set = Slots::default();
+    for &o in &objs {
+        for _ in 0..a.episodes {
+            slot_set.push(o, pattern, lo, hi);
+        }
+    }
+    let slots = &slot_set.objects;
     let t0 = std::time::Instant::now();
-    let motion = Motion { pattern, lo, hi };
     let ep = match a.method {
-        Method::UkfCp => run(&b, ukf_cp_controllers(&b, &cfg, slots.len()), &slots, &motion, a.seed)?,
+        Method::UkfCp => run(&b, ukf_cp_controllers(&b, &cfg, slots.len()), &slot_set, a.seed)?,
         Method::Dgrma => {
-            let plan = planning(&b, &cfg.dgrma, &a.cache)?;
-            run(&b, dgrma_controllers(&b, &cfg, &plan, slots.len()), &slots, &motion, a.seed)?
+            let plan = planning(&b, &cfg.dgrma, &a.run.cache)?;
+            run(&b, dgrma_controllers(&b, &cfg, &plan, slots.len()), &slot_set, a.seed)?
         }
     };
     let max = b.info.max_steps;
@@ -461,6 +711,8 @@ fn baseline_cmd(py: Python<'_>, a: &BaselineArgs) -> Result<i32> {
 fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
     match command {
         Command::Baseline(a) => baseline_cmd(py, &a),
+        Command::Eval(a) => eval_cmd(py, &a),
+        Command::Record(a) => record_cmd(py, &a),
         Command::TrainPredictor(a) => {
             if a.steps == 0 {
                 bail!("--steps must be positive");
@@ -516,6 +768,7 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
             Ok(0)
         }
         Command::Figure { what: FigureCommand::Patterns(a) } => figure_patterns(py, &a),
+        Command::Figure { what: FigureCommand::Curves(a) } => figure_curves(py, &a),
         Command::Demo(a) => demo(py, &a),
         Command::Train(a) => train_cmd(py, &a),
         Command::Pool { what: PoolCommand::List { run } } => {
@@ -570,6 +823,21 @@ mod tests {
                 assert_eq!(a.batch, vec![1024, 4096]);
                 assert!(a.json);
                 assert_eq!(a.backend, Backend::Auto);
+            }
+            _ => panic!("wrong command"),
+        }
+    }
+
+    #[test]
+    fn eval_defaults_are_the_spec_protocol() {
+        let cli = Cli::try_parse_from(["grasparl", "eval"]).unwrap();
+        match cli.command {
+            Command::Eval(a) => {
+                assert_eq!(a.methods, ["grasparl", "vanilla_rl", "ukf_cp", "dgrma"]);
+                assert_eq!(a.patterns, ["arc", "oval", "random_waypoint", "random_action"]);
+                assert_eq!((a.seeds, a.episodes, a.obs.as_str()), (3, 50, "state"));
+                assert_eq!(crate::eval::parse_intervals(&a.speed_ratios, a.speed_step).unwrap().len(), 10);
+                assert_eq!(a.run.backend, Backend::Auto);
             }
             _ => panic!("wrong command"),
         }

@@ -339,6 +339,10 @@ impl<'py> Run<'py> {
             if phase == Phase::Train {
                 self.snapshots(&m)?;
             }
+            let every = self.cfg.monitor.every;
+            if every > 0 && (self.st.iteration.is_multiple_of(every) || self.st.iteration == iters) {
+                self.monitor(phase)?;
+            }
             let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
             if due {
                 self.checkpoint()?;
@@ -413,22 +417,42 @@ impl<'py> Run<'py> {
         Ok(())
     }
 
-    fn selection_slots(&self) -> Result<Slots> {
-        let sel = &self.cfg.selection;
+    /// One slot per (pattern, object, episode), speed ratios drawn in `ratio`.
+    fn slots(&self, patterns: &[String], ratio: [f64; 2], episodes: u32) -> Result<Slots> {
         let mut s = Slots::default();
-        for p in &sel.patterns {
+        for p in patterns {
             let pid =
                 self.t.info.patterns.iter().position(|x| x == p).with_context(|| format!("unknown pattern {p}"))?;
             for &o in &self.selection_ids {
-                for _ in 0..sel.episodes {
-                    s.objects.push(o);
-                    s.patterns.push(pid);
-                    s.lo.push(sel.speed_ratio[0]);
-                    s.hi.push(sel.speed_ratio[1]);
+                for _ in 0..episodes {
+                    s.push(o, pid, ratio[0], ratio[1]);
                 }
             }
         }
         Ok(s)
+    }
+
+    fn selection_slots(&self) -> Result<Slots> {
+        let sel = &self.cfg.selection;
+        self.slots(&sel.patterns, sel.speed_ratio, sel.episodes)
+    }
+
+    /// The learning curve: the current robots on the test patterns, logged only.
+    fn monitor(&mut self, phase: Phase) -> Result<()> {
+        let mon = self.cfg.monitor.clone();
+        let slots = self.slots(&mon.patterns, mon.speed_ratio, mon.episodes)?;
+        let r = self.t.evaluate(None, &slots, self.cfg.run.seed ^ 0x6d6f6e)?;
+        let per = slots.objects.len() / mon.patterns.len();
+        let mut by_pattern = serde_json::Map::new();
+        for (k, p) in mon.patterns.iter().enumerate() {
+            let v: Vec<f64> = (0..self.seeds).map(|i| rate(&r.success[i][k * per..(k + 1) * per])).collect();
+            by_pattern.insert(p.clone(), json!(v));
+        }
+        let sr: Vec<f64> = (0..self.seeds).map(|i| rate(&r.success[i])).collect();
+        self.append_metrics(&json!({"event": "monitor", "phase": phase, "iteration": self.st.iteration,
+            "env_steps": self.st.env_steps, "wall_s": self.wall(), "test_success_rate": sr,
+            "by_pattern": by_pattern, "speed_ratio": mon.speed_ratio, "episodes": slots.objects.len(),
+            "device": self.t.info.device}))
     }
 
     /// Scores every candidate on the selection slots; each seed keeps its best.

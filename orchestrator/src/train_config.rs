@@ -154,6 +154,33 @@ impl Default for FinetuneConfig {
     }
 }
 
+/// Periodic evaluation on the test patterns, only logged (`"event": "monitor"` lines of
+/// `metrics.jsonl`): the learning curve. It never feeds selection, which uses train patterns.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct MonitorConfig {
+    /// Every this many iterations of the train and finetune phases (0: off), and at each end.
+    pub every: u64,
+    pub patterns: Vec<String>,
+    pub speed_ratio: [f64; 2],
+    /// Episodes per pattern and object.
+    pub episodes: u32,
+}
+
+impl Default for MonitorConfig {
+    fn default() -> Self {
+        MonitorConfig {
+            every: 0,
+            patterns: TEST_PATTERNS.iter().map(|p| p.to_string()).collect(),
+            speed_ratio: [0.0, 0.5],
+            episodes: 4,
+        }
+    }
+}
+
+/// SPEC §3's test patterns, never seen in training or selection.
+pub const TEST_PATTERNS: [&str; 4] = ["arc", "oval", "random_waypoint", "random_action"];
+
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrainConfig {
@@ -162,6 +189,7 @@ pub struct TrainConfig {
     pub pool: PoolConfig,
     pub selection: SelectionConfig,
     pub finetune: FinetuneConfig,
+    pub monitor: MonitorConfig,
     /// `jax_env.config.EnvConfig` keys.
     pub env: toml::Table,
     /// `jax_env.learner.LearnerConfig` keys of each agent.
@@ -259,9 +287,12 @@ impl TrainConfig {
         bad("selection", "patterns", !sel.patterns.is_empty(), "must name at least one pattern");
         let [lo, hi] = sel.speed_ratio;
         bad("selection", "speed_ratio", 0.0 <= lo && lo <= hi && hi <= 1.0, "must be [lo, hi] within [0, 1]");
-        for bad_p in
-            sel.patterns.iter().filter(|p| ["arc", "oval", "random_waypoint", "random_action"].contains(&p.as_str()))
-        {
+        let mon = &self.monitor;
+        bad("monitor", "episodes", mon.episodes >= 1, "must be positive");
+        bad("monitor", "patterns", !mon.patterns.is_empty(), "must name at least one pattern");
+        let [lo, hi] = mon.speed_ratio;
+        bad("monitor", "speed_ratio", 0.0 <= lo && lo <= hi && hi <= 1.0, "must be [lo, hi] within [0, 1]");
+        for bad_p in sel.patterns.iter().filter(|p| TEST_PATTERNS.contains(&p.as_str())) {
             out.push(Problem {
                 table: "selection".into(),
                 key: Some("patterns".into()),

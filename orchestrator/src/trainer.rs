@@ -59,14 +59,7 @@ pub struct EvalOutcome {
     pub fell: Vec<Vec<bool>>,
 }
 
-/// Evaluation slots: one object, pattern id and speed interval each.
-#[derive(Clone, Debug, Default)]
-pub struct Slots {
-    pub objects: Vec<usize>,
-    pub patterns: Vec<usize>,
-    pub lo: Vec<f64>,
-    pub hi: Vec<f64>,
-}
+pub use crate::eval::Slots;
 
 pub struct PyTrainer<'py> {
     py: Python<'py>,
@@ -137,20 +130,7 @@ impl<'py> PyTrainer<'py> {
     fn py_maps(&self, maps: &[TensorMap]) -> Result<Bound<'py, PyList>> {
         let outer = PyList::empty(self.py);
         for m in maps {
-            let inner = PyList::empty(self.py);
-            for (name, t) in m {
-                let tup = PyTuple::new(
-                    self.py,
-                    [
-                        name.clone().into_pyobject(self.py)?.into_any(),
-                        t.dtype.name().into_pyobject(self.py)?.into_any(),
-                        t.shape.clone().into_pyobject(self.py)?.into_any(),
-                        PyBytes::new(self.py, &t.data).into_any(),
-                    ],
-                )?;
-                inner.append(tup)?;
-            }
-            outer.append(inner)?;
+            outer.append(py_map(self.py, m)?)?;
         }
         Ok(outer)
     }
@@ -186,4 +166,22 @@ impl<'py> PyTrainer<'py> {
             .map_err(|e| py_error(self.py, e, "Trainer.evaluate"))?;
         Ok(serde_json::from_str(&text)?)
     }
+}
+
+/// A tensor map as the Python side's `[(name, dtype, shape, bytes), ...]`.
+pub fn py_map<'py>(py: Python<'py>, m: &TensorMap) -> Result<Bound<'py, PyList>> {
+    let inner = PyList::empty(py);
+    for (name, t) in m {
+        let tup = PyTuple::new(
+            py,
+            [
+                name.clone().into_pyobject(py)?.into_any(),
+                t.dtype.name().into_pyobject(py)?.into_any(),
+                t.shape.clone().into_pyobject(py)?.into_any(),
+                PyBytes::new(py, &t.data).into_any(),
+            ],
+        )?;
+        inner.append(tup)?;
+    }
+    Ok(inner)
 }

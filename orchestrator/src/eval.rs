@@ -1,0 +1,511 @@
+//! `grasparl eval`: SPEC §6's benchmark. Every method × seed × test pattern × speed interval ×
+//! object × episode, first episodes of at most `max_steps` steps, batched on the device.
+//!
+//! Work is split into units (method, seed, pattern); each finished unit is written atomically
+//! to `units/`, so an interrupted evaluation resumes where it stopped (`--resume`). All methods
+//! meet the same episodes: a unit's reset seed depends on the run seed, the seed index and the
+//! pattern only. At the end: `results.csv` (one row per episode), `summary.json` (SR and AEL
+//! with 95 % confidence intervals), the figures and `report.html`.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{bail, Context, Result};
+use pyo3::Python;
+use serde::{Deserialize, Serialize};
+
+use crate::backend::PyBackend;
+use crate::baseline::{dgrma_controllers, planning, run, ukf_cp_controllers, BaselinesConfig};
+use crate::checkpoint::{load_json, load_map, save_json, write_atomic};
+
+/// Evaluation slots: one object, pattern id and speed interval each.
+#[derive(Clone, Debug, Default)]
+pub struct Slots {
+    pub objects: Vec<usize>,
+    pub patterns: Vec<usize>,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+impl Slots {
+    pub fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.objects.is_empty()
+    }
+
+    pub fn push(&mut self, object: usize, pattern: usize, lo: f64, hi: f64) {
+        self.objects.push(object);
+        self.patterns.push(pattern);
+        self.lo.push(lo);
+        self.hi.push(hi);
+    }
+}
+
+/// How a method acts: a classical controller (Rust) or an RL robot policy (one file per seed).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum MethodKind {
+    UkfCp,
+    Dgrma,
+    Policy { files: Vec<PathBuf> },
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Method {
+    pub name: String,
+    #[serde(flatten)]
+    pub kind: MethodKind,
+}
+
+/// Everything that defines the numbers of an evaluation (`protocol.json` in the run folder).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Protocol {
+    pub methods: Vec<Method>,
+    pub patterns: Vec<String>,
+    /// Speed-ratio intervals (lo, hi]; the ratio is drawn uniformly inside.
+    pub intervals: Vec<[f64; 2]>,
+    pub objects: Vec<String>,
+    pub seeds: u32,
+    pub episodes: u32,
+    pub seed: u64,
+    pub obs: String,
+    pub backend: String,
+    pub baselines_config: Option<PathBuf>,
+    pub cache: PathBuf,
+    pub command: String,
+}
+
+/// One episode of `results.csv`.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Row {
+    pub method: String,
+    pub seed: u32,
+    pub pattern: String,
+    pub speed_lo: f64,
+    pub speed_hi: f64,
+    pub object: String,
+    pub episode: u32,
+    pub success: bool,
+    pub length: u32,
+    pub collided: bool,
+    pub fell: bool,
+}
+
+/// `--speed-ratios`: `LO:HI` (the intervals of width `step` whose upper ends run from LO to HI,
+/// SPEC's ten intervals for 0.1:1.0) or a comma list of upper ends (`0.1,0.3,0.5`).
+pub fn parse_intervals(text: &str, step: f64) -> Result<Vec<[f64; 2]>> {
+    if !(step > 0.0 && step <= 1.0) {
+        bail!("--speed-step must be in (0, 1], got {step}");
+    }
+    let num = |s: &str| -> Result<f64> {
+        let v: f64 = s.trim().parse().with_context(|| format!("--speed-ratios: {s:?} is not a number"))?;
+        if !(v > 0.0 && v <= 1.0 + 1e-9) {
+            bail!("--speed-ratios: {v} is outside (0, 1]");
+        }
+        Ok(v)
+    };
+    let uppers: Vec<f64> = if let Some((a, b)) = text.split_once(':') {
+        let (a, b) = (num(a)?, num(b)?);
+        if b < a {
+            bail!("--speed-ratios {text}: the upper end is below the lower");
+        }
+        let n = ((b - a) / step + 1e-6).floor() as usize;
+        (0..=n).map(|k| a + k as f64 * step).collect()
+    } else {
+        text.split(',').map(num).collect::<Result<_>>()?
+    };
+    Ok(uppers.iter().map(|&h| [((h - step) * 1e6).round().max(0.0) / 1e6, (h * 1e6).round() / 1e6]).collect())
+}
+
+/// A unit's reset seed: the same for every method, so all meet the same episodes.
+fn unit_seed(run_seed: u64, seed: u32, pattern: usize) -> u64 {
+    // 31 bits: the Python side makes a JAX key of it
+    crate::pool::splitmix(run_seed ^ ((seed as u64) << 32) ^ ((pattern as u64) << 16) ^ 0x6576_616c) & 0x7fff_ffff
+}
+
+fn unit_file(dir: &Path, method: &str, seed: u32, pattern: &str) -> PathBuf {
+    dir.join("units").join(format!("{method}.seed{seed}.{pattern}.csv"))
+}
+
+pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    for r in rows {
+        w.serialize(r)?;
+    }
+    Ok(write_atomic(path, &w.into_inner().map_err(|e| anyhow::anyhow!("csv: {e}"))?)?)
+}
+
+pub fn read_csv(path: &Path) -> Result<Vec<Row>> {
+    let mut r = csv::Reader::from_path(path).with_context(|| format!("reading {}", path.display()))?;
+    r.deserialize()
+        .enumerate()
+        .map(|(i, row)| row.with_context(|| format!("{}: row {}", path.display(), i + 2)))
+        .collect()
+}
+
+/// What one evaluation produced.
+pub struct Outcome {
+    pub rows: Vec<Row>,
+    pub max_steps: u32,
+    pub device: String,
+    pub objects: Vec<String>,
+}
+
+/// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
+pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result<Outcome> {
+    let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend}).to_string())?;
+    let pats: Vec<usize> = p.patterns.iter().map(|n| b.pattern_id(n)).collect::<Result<_>>()?;
+    let names: Vec<String> = if p.objects.iter().any(|o| o == "all") { b.info.objects.clone() } else { p.objects.clone() };
+    let objs: Vec<usize> = names.iter().map(|n| b.object_id(n)).collect::<Result<_>>()?;
+    let cfg = match &p.baselines_config {
+        Some(path) => BaselinesConfig::load(path)?,
+        None => BaselinesConfig::default(),
+    };
+    let mut plan = None;
+    let mut rows = Vec::new();
+    let total = p.methods.len() * p.seeds as usize * p.patterns.len();
+    let mut done = 0;
+    for m in &p.methods {
+        for s in 0..p.seeds {
+            for (pi, pat) in p.patterns.iter().enumerate() {
+                let file = unit_file(dir, &m.name, s, pat);
+                done += 1;
+                if file.is_file() {
+                    rows.extend(read_csv(&file)?);
+                    continue;
+                }
+                let mut slots = Slots::default();
+                let mut keys = Vec::new();
+                for iv in &p.intervals {
+                    for (oi, &o) in objs.iter().enumerate() {
+                        for e in 0..p.episodes {
+                            slots.push(o, pats[pi], iv[0], iv[1]);
+                            keys.push((*iv, oi, e));
+                        }
+                    }
+                }
+                let t0 = Instant::now();
+                let seed = unit_seed(p.seed, s, pats[pi]);
+                let ep = match &m.kind {
+                    MethodKind::UkfCp => run(&b, ukf_cp_controllers(&b, &cfg, slots.len()), &slots, seed)?,
+                    MethodKind::Dgrma => {
+                        if plan.is_none() {
+                            plan = Some(planning(&b, &cfg.dgrma, &p.cache)?);
+                        }
+                        let pl = plan.as_ref().context("planning data")?;
+                        run(&b, dgrma_controllers(&b, &cfg, pl, slots.len()), &slots, seed)?
+                    }
+                    MethodKind::Policy { files } => {
+                        let f = files.get(s as usize).with_context(|| {
+                            format!("method {}: {} policy file(s) for {} seeds", m.name, files.len(), p.seeds)
+                        })?;
+                        let (map, learner) = load_policy(f)?;
+                        b.evaluate_policy(&learner, &map, &slots, seed)?
+                    }
+                };
+                let unit: Vec<Row> = keys
+                    .iter()
+                    .enumerate()
+                    .map(|(i, (iv, oi, e))| Row {
+                        method: m.name.clone(),
+                        seed: s,
+                        pattern: pat.clone(),
+                        speed_lo: iv[0],
+                        speed_hi: iv[1],
+                        object: names[*oi].clone(),
+                        episode: *e,
+                        success: ep.success[i],
+                        length: ep.length[i],
+                        collided: ep.collided[i],
+                        fell: ep.fell[i],
+                    })
+                    .collect();
+                write_csv(&file, &unit)?;
+                if !quiet {
+                    let sr = unit.iter().filter(|r| r.success).count() as f64 / unit.len().max(1) as f64;
+                    eprintln!(
+                        "[{done}/{total}] {} seed {s} {pat}: {} episodes, SR {sr:.2}, {:.1} s",
+                        m.name,
+                        unit.len(),
+                        t0.elapsed().as_secs_f64()
+                    );
+                }
+                rows.extend(unit);
+                if std::env::var("GRASPARL_EVAL_STOP_AFTER").ok().and_then(|v| v.parse::<usize>().ok())
+                    == Some(done)
+                {
+                    bail!("stopped after {done} units (GRASPARL_EVAL_STOP_AFTER)");
+                }
+            }
+        }
+    }
+    Ok(Outcome { rows, max_steps: b.info.max_steps, device: b.info.device.clone(), objects: names })
+}
+
+/// A policy file: its parameters and the learner config of its `learner` metadata.
+fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)> {
+    let map = load_map(path)?;
+    let meta = crate::checkpoint::load_metadata(path)?;
+    let learner = meta
+        .get("learner")
+        .cloned()
+        .with_context(|| format!("{}: no learner config in the metadata (not a grasparl policy?)", path.display()))?;
+    Ok((map, learner))
+}
+
+/// Wilson score interval of a proportion (95 %).
+pub fn wilson(successes: usize, n: usize) -> [f64; 2] {
+    if n == 0 {
+        return [0.0, 1.0];
+    }
+    let (z, n, p) = (1.959_963_984_540_054, n as f64, successes as f64 / n as f64);
+    let d = 1.0 + z * z / n;
+    let c = (p + z * z / (2.0 * n)) / d;
+    let h = z * ((p * (1.0 - p) / n + z * z / (4.0 * n * n)).sqrt()) / d;
+    [(c - h).max(0.0), (c + h).min(1.0)]
+}
+
+/// SR and AEL of a group of episodes, with 95 % intervals (Wilson for SR; normal for AEL, a
+/// failure counting `max_steps`).
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Stats {
+    pub episodes: usize,
+    pub sr: f64,
+    pub sr_ci: [f64; 2],
+    pub ael: f64,
+    pub ael_ci: [f64; 2],
+    pub collision_rate: f64,
+    pub fall_rate: f64,
+}
+
+pub fn stats(rows: &[&Row], max_steps: u32) -> Stats {
+    let n = rows.len();
+    let k = rows.iter().filter(|r| r.success).count();
+    let len: Vec<f64> = rows.iter().map(|r| if r.success { r.length as f64 } else { max_steps as f64 }).collect();
+    let nf = n.max(1) as f64;
+    let mean = len.iter().sum::<f64>() / nf;
+    let var = if n > 1 { len.iter().map(|l| (l - mean).powi(2)).sum::<f64>() / (n - 1) as f64 } else { 0.0 };
+    let h = 1.959_963_984_540_054 * (var / nf).sqrt();
+    Stats {
+        episodes: n,
+        sr: k as f64 / nf,
+        sr_ci: wilson(k, n),
+        ael: mean,
+        ael_ci: [mean - h, mean + h],
+        collision_rate: rows.iter().filter(|r| r.collided).count() as f64 / nf,
+        fall_rate: rows.iter().filter(|r| r.fell).count() as f64 / nf,
+    }
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Cell {
+    pub method: String,
+    pub pattern: String,
+    pub speed: [f64; 2],
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct ObjectCell {
+    pub method: String,
+    pub object: String,
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct Summary {
+    pub max_steps: u32,
+    /// Per method × pattern × speed interval (episodes pooled over seeds and objects).
+    pub cells: Vec<Cell>,
+    /// Per method × object (over every pattern and speed).
+    pub objects: Vec<ObjectCell>,
+    /// Per method over everything.
+    pub methods: BTreeMap<String, Stats>,
+}
+
+pub fn summarize(rows: &[Row], max_steps: u32) -> Summary {
+    // first-seen order of methods, patterns, speeds and objects, as the protocol lists them
+    let mut order: Vec<(&str, &str, [u64; 2])> = Vec::new();
+    let mut groups: BTreeMap<(&str, &str, [u64; 2]), Vec<&Row>> = BTreeMap::new();
+    let mut by_obj: Vec<(&str, &str)> = Vec::new();
+    let mut obj_groups: BTreeMap<(&str, &str), Vec<&Row>> = BTreeMap::new();
+    let mut methods: BTreeMap<String, Vec<&Row>> = BTreeMap::new();
+    for r in rows {
+        let key = (r.method.as_str(), r.pattern.as_str(), [r.speed_lo.to_bits(), r.speed_hi.to_bits()]);
+        let g = groups.entry(key).or_default();
+        if g.is_empty() {
+            order.push(key);
+        }
+        g.push(r);
+        let ok = (r.method.as_str(), r.object.as_str());
+        let g = obj_groups.entry(ok).or_default();
+        if g.is_empty() {
+            by_obj.push(ok);
+        }
+        g.push(r);
+        methods.entry(r.method.clone()).or_default().push(r);
+    }
+    Summary {
+        max_steps,
+        cells: order
+            .iter()
+            .map(|k| Cell {
+                method: k.0.into(),
+                pattern: k.1.into(),
+                speed: [f64::from_bits(k.2[0]), f64::from_bits(k.2[1])],
+                stats: stats(&groups[k], max_steps),
+            })
+            .collect(),
+        objects: by_obj
+            .iter()
+            .map(|k| ObjectCell { method: k.0.into(), object: k.1.into(), stats: stats(&obj_groups[k], max_steps) })
+            .collect(),
+        methods: methods.iter().map(|(m, r)| (m.clone(), stats(r, max_steps))).collect(),
+    }
+}
+
+/// The SR / AEL table of a summary (methods × patterns, pooled over speeds), for the terminal.
+pub fn table(s: &Summary) -> String {
+    let mut out = format!("{:<14} {:>9} {:>8} {:>11} {:>9}\n", "method", "episodes", "SR", "SR 95% CI", "AEL");
+    for (m, st) in &s.methods {
+        out += &format!(
+            "{:<14} {:>9} {:>8.3} {:>5.2}-{:<5.2} {:>9.1}\n",
+            m, st.episodes, st.sr, st.sr_ci[0], st.sr_ci[1], st.ael
+        );
+    }
+    out
+}
+
+/// Sets up (or reopens, with `resume`) the run folder and runs the evaluation to the end:
+/// results.csv, summary.json, figures, report.html.
+pub fn eval(py: Python<'_>, p: Protocol, dir: &Path, resume: bool, quiet: bool) -> Result<(Summary, f64)> {
+    if p.obs != "state" {
+        bail!("--obs {}: only the state mode (ground truth) exists so far; the visual mode is SPEC §7", p.obs);
+    }
+    let proto_path = dir.join("protocol.json");
+    let p = if proto_path.is_file() {
+        if !resume {
+            bail!("{} holds an evaluation already: pass --resume to continue it, or choose another --out", dir.display());
+        }
+        let old: Protocol = load_json(&proto_path)?;
+        if !quiet && old != p {
+            eprintln!("resuming with the protocol of {} (command-line settings are ignored)", proto_path.display());
+        }
+        old
+    } else {
+        std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
+        save_json(&proto_path, &p)?;
+        p
+    };
+    let t0 = Instant::now();
+    let out = evaluate(py, &p, dir, quiet)?;
+    let wall = t0.elapsed().as_secs_f64();
+    write_csv(&dir.join("results.csv"), &out.rows)?;
+    let summary = summarize(&out.rows, out.max_steps);
+    save_json(&dir.join("summary.json"), &summary)?;
+    crate::figures::eval_figures(&summary, &p, dir, &out.device, out.objects.len())?;
+    crate::figures::report(&summary, &p, dir, &out.device, wall)?;
+    Ok((summary, wall))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn row(method: &str, pattern: &str, hi: f64, object: &str, success: bool, length: u32) -> Row {
+        Row {
+            method: method.into(),
+            seed: 0,
+            pattern: pattern.into(),
+            speed_lo: hi - 0.1,
+            speed_hi: hi,
+            object: object.into(),
+            episode: 0,
+            success,
+            length,
+            collided: !success,
+            fell: false,
+        }
+    }
+
+    #[test]
+    fn intervals_of_the_protocol() {
+        let iv = parse_intervals("0.1:1.0", 0.1).unwrap();
+        assert_eq!(iv.len(), 10);
+        assert_eq!(iv[0], [0.0, 0.1]);
+        assert_eq!(iv[9], [0.9, 1.0]);
+        assert_eq!(parse_intervals("0.2,0.5", 0.1).unwrap(), vec![[0.1, 0.2], [0.4, 0.5]]);
+        assert!(parse_intervals("0.5:0.2", 0.1).is_err());
+        assert!(parse_intervals("1.5", 0.1).is_err());
+        assert!(parse_intervals("x", 0.1).is_err());
+    }
+
+    #[test]
+    fn wilson_interval_matches_hand_values() {
+        // 8 of 10: centre (0.8 + 1.92/10) / 1.384 = 0.7167, half-width 0.2159
+        let [lo, hi] = wilson(8, 10);
+        assert!((lo - 0.4902).abs() < 1e-3 && (hi - 0.9433).abs() < 1e-3, "{lo} {hi}");
+        assert_eq!(wilson(0, 0), [0.0, 1.0]);
+        let [lo, hi] = wilson(0, 20);
+        assert!(lo == 0.0 && (hi - 0.1611).abs() < 1e-3);
+    }
+
+    #[test]
+    fn summary_from_a_constructed_results_csv() {
+        let rows = vec![
+            row("a", "arc", 0.1, "cube", true, 100),
+            row("a", "arc", 0.1, "can", true, 200),
+            row("a", "arc", 0.1, "cube", false, 300),
+            row("a", "arc", 0.1, "can", false, 120),
+            row("a", "oval", 0.2, "cube", true, 50),
+            row("b", "arc", 0.1, "cube", false, 10),
+        ];
+        let dir = std::env::temp_dir().join(format!("grasparl_eval_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("results.csv");
+        write_csv(&path, &rows).unwrap();
+        let back = read_csv(&path).unwrap();
+        assert_eq!(back, rows);
+        let s = summarize(&back, 300);
+        assert_eq!(s.cells.len(), 3);
+        let c = &s.cells[0];
+        assert_eq!((c.method.as_str(), c.pattern.as_str(), c.speed), ("a", "arc", [0.0, 0.1]));
+        // SR 2/4; AEL (100 + 200 + 300 + 300) / 4 = 225 (failures count 300, whatever they lasted)
+        assert_eq!(c.stats.episodes, 4);
+        assert!((c.stats.sr - 0.5).abs() < 1e-12 && (c.stats.ael - 225.0).abs() < 1e-12);
+        // sample sd of [100, 200, 300, 300] = 95.74; half-width 1.96 × 95.74 / 2 = 93.83
+        assert!((c.stats.ael_ci[1] - 225.0 - 93.83).abs() < 0.01, "{:?}", c.stats.ael_ci);
+        assert!((c.stats.collision_rate - 0.5).abs() < 1e-12);
+        assert_eq!(s.cells[1].stats.sr, 1.0);
+        assert_eq!(s.cells[2].stats.ael, 300.0);
+        // per object: a/cube has 3 episodes, 2 successes
+        let cube = s.objects.iter().find(|o| o.method == "a" && o.object == "cube").unwrap();
+        assert_eq!(cube.stats.episodes, 3);
+        assert!((cube.stats.sr - 2.0 / 3.0).abs() < 1e-12);
+        assert_eq!(s.methods["a"].episodes, 5);
+        assert!((s.methods["a"].sr - 0.6).abs() < 1e-12);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn bad_csv_rows_name_the_line() {
+        let dir = std::env::temp_dir().join(format!("grasparl_eval_bad_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("r.csv");
+        std::fs::write(
+            &path,
+            "method,seed,pattern,speed_lo,speed_hi,object,episode,success,length,collided,fell\n\
+             a,0,arc,0,0.1,cube,0,true,10,false,false\na,0,arc,0,0.1,cube,1,maybe,10,false,false\n",
+        )
+        .unwrap();
+        let e = read_csv(&path).unwrap_err();
+        assert!(format!("{e:#}").contains("row 3"), "{e:#}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}

@@ -1,0 +1,110 @@
+"""`grasparl eval`: an RL policy and a baseline on the same episodes, a killed evaluation resumed
+to the same summary, the outputs (results.csv, summary.json, figures, report)."""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+import jax
+from safetensors.numpy import save_file
+
+from jax_env import game, learner
+from jax_env.learner import LearnerConfig
+from jax_env.trainer import POLICY_PREFIXES, flatten, from_map, to_map
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+GRASPARL = [sys.executable, "-m", "jax_env.cli"]
+# two patterns, two speed intervals, two objects, one episode each: 8 episodes per unit
+PROTOCOL = ["--patterns", "arc,oval", "--speed-ratios", "0.2,0.5", "--objects", "rubiks_cube,sugar_box",
+            "--seeds", "1", "--episodes", "1", "--backend", "native", "--quiet"]
+
+
+def _policy(path: pathlib.Path) -> pathlib.Path:
+    """An untrained robot policy file as training writes it (params + observation statistics,
+    the learner config in the metadata)."""
+    cfg = {"network": "lstm", "lstm_units": 16, "hidden": [32]}
+    st = learner.init(jax.random.key(3), LearnerConfig.from_dict(cfg), game.OBS_ROBOT, 5)
+    flat = from_map(to_map(jax.device_get(flatten(st)), POLICY_PREFIXES))  # the file dtypes (F32, I32)
+    save_file(flat, str(path), metadata={"learner": json.dumps(cfg), "agent": "robot"})
+    return path
+
+
+def _eval(out: pathlib.Path, policy: pathlib.Path, *extra: str, **kw):
+    args = ["eval", "--methods", "ukf_cp,untrained", "--policy", f"untrained={policy}", *PROTOCOL,
+            "--out", str(out), *extra]
+    return subprocess.Popen(GRASPARL + args, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+
+
+def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
+    pol = _policy(tmp_path / "untrained.safetensors")
+    full = tmp_path / "full"
+    p = _eval(full, pol, "--json")
+    out, err = p.communicate(timeout=900)
+    assert p.returncode == 0, err
+    summary = json.loads(out)
+    assert summary == json.loads((full / "summary.json").read_text())
+    for f in ("results.csv", "sr_ael.svg", "sr_ael.png", "report.html", "protocol.json"):
+        assert (full / f).is_file(), f
+    rows = list(csv.DictReader((full / "results.csv").open()))
+    assert len(rows) == 2 * 2 * 2 * 2  # methods × patterns × intervals × objects
+    assert {r["method"] for r in rows} == {"ukf_cp", "untrained"}
+    assert {(r["speed_lo"], r["speed_hi"]) for r in rows} == {("0.1", "0.2"), ("0.4", "0.5")}
+    # the baseline grasps; an untrained policy does not
+    assert summary["methods"]["ukf_cp"]["sr"] >= 0.5
+    assert summary["methods"]["untrained"]["sr"] == 0.0
+    assert summary["methods"]["untrained"]["ael"] == 300.0
+    html = (full / "report.html").read_text()
+    assert "sr_ael.svg" in html and "untrained" in html and "--resume" not in html
+
+    # kill -9 once the first unit is on disk, then resume
+    part = tmp_path / "part"
+    p = _eval(part, pol)
+    deadline = time.time() + 600
+    while time.time() < deadline and p.poll() is None and not list((part / "units").glob("*.csv")):
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.communicate(timeout=60)
+    done = sorted(f.name for f in (part / "units").glob("*.csv"))
+    assert 1 <= len(done) < 4 and not (part / "summary.json").exists()
+    # the same folder without --resume is refused (nothing is overwritten)
+    again = _eval(part, pol)
+    _, err = again.communicate(timeout=300)
+    assert again.returncode != 0 and "--resume" in err
+    r = _eval(part, pol, "--resume", "--json")
+    out, err = r.communicate(timeout=900)
+    assert r.returncode == 0, err
+    assert json.loads(out) == summary
+    assert (part / "results.csv").read_text() == (full / "results.csv").read_text()
+
+
+def test_eval_rejects_bad_arguments(tmp_path):
+    for args, msg in [(["--methods", "nosuch"], "no policy"),
+                      (["--methods", "ukf_cp", "--speed-ratios", "0.5:0.2"], "upper end"),
+                      (["--methods", "ukf_cp", "--obs", "visual"], "state mode"),
+                      (["--methods", "ukf_cp", "--policy", "x=missing.safetensors"], "does not exist")]:
+        r = subprocess.run(GRASPARL + ["eval", *args, "--out", str(tmp_path / "e")], cwd=ROOT, capture_output=True,
+                           text=True, timeout=300, env={**os.environ})
+        assert r.returncode != 0 and msg in r.stderr, (args, r.stderr)
+
+
+def test_record_writes_a_rerun_file_of_one_episode(tmp_path):
+    out = tmp_path / "ukf.rrd"
+    r = subprocess.run(GRASPARL + ["record", "--method", "ukf_cp", "--pattern", "line", "--speed-ratio", "0.2",
+                                   "--object", "rubiks_cube", "--backend", "native", "--out", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "success after" in r.stdout and out.read_bytes()[:4] == b"RRF2"
+    pol = _policy(tmp_path / "untrained.safetensors")
+    out = tmp_path / "policy.rrd"
+    r = subprocess.run(GRASPARL + ["record", "--method", "untrained", "--policy", str(pol), "--pattern", "arc",
+                                   "--backend", "native", "--out", str(out)],
+                       cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert "failure after 300 steps" in r.stdout and out.read_bytes()[:4] == b"RRF2"
