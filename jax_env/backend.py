@@ -55,6 +55,9 @@ class Backend:
                        nthread=cfg.get("nthread"))
         self.state: State | None = None
         self._rows = jax.jit(_rows)
+        # one compiled evaluation for every unit of a benchmark (same policy shapes, slot count)
+        self._evaluate = jax.jit(lambda r, s, k: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps))
+        self._templates: dict[str, Any] = {}
         half = jnp.asarray(self.env.statics.half)
         self._poses = jax.jit(lambda g: jnp.concatenate([
             g.qpos[:, Layout.plate_q][:, :2] + jnp.asarray(PLATE_BASE), g.qpos[:, Layout.plate_q][:, 2:3],
@@ -100,6 +103,12 @@ class Backend:
                 np.asarray(g.success).tolist(), np.asarray(s.final_t).tolist(),
                 np.asarray(g.fell).tolist(), np.asarray(g.collided).tolist())
 
+    def _policy(self, learner_json: str, policy: Any) -> Any:
+        from .trainer import policy_from_map, policy_template
+
+        if learner_json not in self._templates:
+            self._templates[learner_json] = policy_template(learner_json, game.OBS_ROBOT, 5)
+        return policy_from_map(self._templates[learner_json], policy)
 
     def poses(self) -> list[list[float]]:
         """For recordings, per slot: plate x, y (world) and yaw, the object's quaternion (w, x,
@@ -114,9 +123,7 @@ class Backend:
         followed by `poses()`'s row, from the reset `reset(seed, [obj], ...)` gives; and whether
         it succeeded. (The step that ends the episode shows the next episode's reset state, so
         it is not in the trace.)"""
-        from .trainer import policy_from_map
-
-        robot = policy_from_map(learner_json, policy, game.OBS_ROBOT, 5)
+        robot = self._policy(learner_json, policy)
         rows = self.reset(seed, [obj], [pattern], [ratio_lo], [ratio_hi])
         trace = [rows[0] + self.poses()[0]]
         carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1)
@@ -137,18 +144,15 @@ class Backend:
         """The first episode of each slot with an RL robot policy (deterministic), from the same
         reset as `reset(seed, ...)` gives the baselines, so every method meets the same
         episodes. Returns JSON lists per slot: success, length, collided, fell."""
-        from .trainer import policy_from_map
-
         n = len(objects_)
         if not (len(patterns) == len(ratio_lo) == len(ratio_hi) == n) or n == 0:
             raise ValueError("evaluate_policy needs one object, pattern and speed interval per slot")
-        robot = policy_from_map(learner_json, policy, game.OBS_ROBOT, 5)
+        robot = self._policy(learner_json, policy)
         cells = self.env.cells(n, obj=list(objects_), pattern=list(patterns), ratio=(ratio_lo, ratio_hi))
         s = self.env.reset(jax.random.key(seed), cells=cells)
         key = jax.random.fold_in(jax.random.key(seed), 7)
         if self.backend == "mjx":
-            f = jax.jit(lambda r, s, k: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps))
-            r = f(robot, s, key)
+            r = self._evaluate(robot, s, key)
         else:
             r = selfplay.evaluate(self.env, robot, s, key, self.cfg.max_steps)
         r = jax.device_get(r)

@@ -107,11 +107,14 @@ def from_map(m: Map) -> dict[str, np.ndarray]:
     return out
 
 
-def policy_from_map(learner_json: str, m: Map, obs_dim: int, act_dim: int) -> LearnerState:
-    """A policy file's parameters (a `policy` map: params and observation statistics) in a
-    learner built from its config (the file's `learner` metadata)."""
-    cfg = LearnerConfig.from_dict(json.loads(learner_json or "{}"))
-    template = learner.init(jax.random.key(0), cfg, obs_dim, act_dim)
+def policy_template(learner_json: str, obs_dim: int, act_dim: int) -> LearnerState:
+    """A learner built from a policy file's `learner` metadata, to load its parameters into.
+    Reuse one per config: its static parts (network, optimiser) key the jit cache."""
+    return learner.init(jax.random.key(0), LearnerConfig.from_dict(json.loads(learner_json or "{}")), obs_dim, act_dim)
+
+
+def policy_from_map(template: LearnerState, m: Map) -> LearnerState:
+    """A policy file's parameters (a `policy` map: params and observation statistics)."""
     return unflatten(template, from_map(m), POLICY_PREFIXES)
 
 
