@@ -1,6 +1,6 @@
 """Times the parts of one MJX environment step separately (where does the step's time go?).
 
-    python -m jax_env.profile --batch 4096
+    python -m jax_env.profile --batch 4096 [--parts bare,env,settle] [--settle 20]
 
 Prints one JSON object: seconds per control step of bare physics (10 MJX steps), physics
 without sensors, with fewer solver iterations, the environment's own physics step (with the
@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 import time
 from typing import Any, Callable
 
@@ -23,6 +24,9 @@ import mujoco
 from . import scene
 from .config import EnvConfig
 from .env import Env
+
+
+PARTS = ("bare", "env", "settle")
 
 
 def _time(f: Callable[[Any], Any], x: Any, reps: int = 3) -> dict[str, float]:
@@ -48,34 +52,49 @@ def _physics(m: mujoco.MjModel, batch: int, substeps: int):
     return jax.jit(run), d
 
 
-def profile(batch: int, settle: int = 0) -> dict[str, dict[str, float]]:
+def profile(batch: int, settle: int = 0, parts: tuple[str, ...] = PARTS) -> dict[str, dict[str, float]]:
+    """Times the requested parts (`bare`: MJX steps of the plain scene and two variants; `env`:
+    the environment's own pieces; `settle`: its physics step after `settle` random steps). Each
+    result is also printed to stderr as it comes, so a run cut short still reports."""
+    unknown = sorted(set(parts) - set(PARTS))
+    if unknown:
+        raise ValueError(f"unknown part(s) {', '.join(unknown)}; choose from {', '.join(PARTS)}")
     cfg = EnvConfig()
     out: dict[str, dict[str, float]] = {}
-    m = scene.load_model()
-    f, d = _physics(m, batch, cfg.substeps)
-    out["physics"] = _time(f, d)
-    spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
-    for s in list(spec.sensors):
-        spec.delete(s)
-    f, d = _physics(spec.compile(), batch, cfg.substeps)
-    out["physics_no_sensors"] = _time(f, d)
-    spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
-    spec.option.iterations, spec.option.ls_iterations = 2, 4
-    f, d = _physics(spec.compile(), batch, cfg.substeps)
-    out["physics_iter2_ls4"] = _time(f, d)
+
+    def record(name: str, r: dict[str, float]) -> None:
+        out[name] = r
+        print(json.dumps({name: r}), file=sys.stderr, flush=True)
+
+    if "bare" in parts:
+        m = scene.load_model()
+        f, d = _physics(m, batch, cfg.substeps)
+        record("physics", _time(f, d))
+        spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
+        for sn in list(spec.sensors):
+            spec.delete(sn)
+        f, d = _physics(spec.compile(), batch, cfg.substeps)
+        record("physics_no_sensors", _time(f, d))
+        spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
+        spec.option.iterations, spec.option.ls_iterations = 2, 4
+        f, d = _physics(spec.compile(), batch, cfg.substeps)
+        record("physics_iter2_ls4", _time(f, d))
+    if not ({"env", "settle"} & set(parts)):
+        return out
     env = Env(cfg, backend="mjx")
     s = env.reset(jax.random.key(0), batch=batch)
     a = jnp.zeros((batch, 5))
     pre = jax.jit(lambda g: env._pre(g, a, None, scripted=True))
-    out["game_pre"] = _time(pre, s.game)
     gm, ctrl = pre(s.game)
     # the environment's own physics step: per-environment object, sensors over the substeps
     step = jax.jit(jax.vmap(env.backend.step_one))
-    out["physics_env_backend"] = _time(lambda p: step(p, ctrl, gm.obj_id), s.phys)
-    res = step(s.phys, ctrl, gm.obj_id)
-    post = jax.jit(env._post)
-    out["game_post"] = _time(lambda g: post(g, *res[1:]), gm)
-    if settle:
+    if "env" in parts:
+        record("game_pre", _time(pre, s.game))
+        record("physics_env_backend", _time(lambda p: step(p, ctrl, gm.obj_id), s.phys))
+        res = step(s.phys, ctrl, gm.obj_id)
+        post = jax.jit(env._post)
+        record("game_post", _time(lambda g: post(g, *res[1:]), gm))
+    if settle and "settle" in parts:
         # the same physics step once objects rest on the plate and the robot moves: contacts
         # are active and the constraint solver runs its iterations
         def body(s, k):
@@ -83,7 +102,7 @@ def profile(batch: int, settle: int = 0) -> dict[str, dict[str, float]]:
 
         s = jax.jit(lambda s: jax.lax.scan(body, s, jax.random.split(jax.random.key(1), settle))[0])(s)
         gm, ctrl = pre(s.game)
-        out["physics_env_backend_settled"] = _time(lambda p: step(p, ctrl, gm.obj_id), s.phys)
+        record("physics_env_backend_settled", _time(lambda p: step(p, ctrl, gm.obj_id), s.phys))
     return out
 
 
@@ -91,9 +110,11 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--batch", type=int, default=4096)
     ap.add_argument("--settle", type=int, default=20, help="random steps before the settled physics timing (0: skip)")
+    ap.add_argument("--parts", default=",".join(PARTS), help=f"comma list of {', '.join(PARTS)}")
     a = ap.parse_args()
+    parts = tuple(p.strip() for p in a.parts.split(",") if p.strip())
     print(json.dumps({"device": jax.devices()[0].device_kind, "batch": a.batch,
-                      "parts": profile(a.batch, a.settle)}, indent=1))
+                      "parts": profile(a.batch, a.settle, parts)}, indent=1))
 
 
 if __name__ == "__main__":
