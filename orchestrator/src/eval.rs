@@ -247,7 +247,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
 }
 
 /// A policy file: its parameters and the learner config of its `learner` metadata.
-fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)> {
+pub fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)> {
     let map = load_map(path)?;
     let meta = crate::checkpoint::load_metadata(path)?;
     let learner = meta

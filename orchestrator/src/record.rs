@@ -8,7 +8,6 @@ use anyhow::{bail, Context, Result};
 use baselines::{Controller, Obs};
 
 use crate::backend::PyBackend;
-use crate::checkpoint::{load_map, load_metadata};
 
 /// One control step of a recorded episode.
 #[derive(Clone, Debug, PartialEq)]
@@ -66,11 +65,7 @@ pub fn baseline_episode<C: Controller>(b: &PyBackend<'_>, mut ctrl: C, slot: (us
 
 /// An RL policy's first episode (the Python side steps it and returns the trace).
 pub fn policy_episode(b: &PyBackend<'_>, file: &Path, slot: (usize, usize, f64, f64), seed: u64) -> Result<(Vec<Frame>, bool)> {
-    let map = load_map(file)?;
-    let learner = load_metadata(file)?
-        .get("learner")
-        .cloned()
-        .with_context(|| format!("{}: no learner config in the metadata", file.display()))?;
+    let (map, learner) = crate::eval::load_policy(file)?;
     let (rows, success) = b.policy_trace(&learner, &map, slot, seed)?;
     let mut frames = Vec::with_capacity(rows.len());
     for r in &rows {
