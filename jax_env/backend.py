@@ -128,11 +128,14 @@ class Backend:
         trace = [rows[0] + self.poses()[0]]
         carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1)
         done = jnp.ones(1, bool)
-        act = jax.jit(lambda c, o, d, k: learner.act(robot, c, o, d, k, deterministic=True))
+        def act(c, gm, d, k):
+            c, out = learner.act(robot, c, gm.obs_robot, d, k, deterministic=True)
+            return c, self.env.robot_action(gm, out["action"])
+        act = jax.jit(act)
         key = jax.random.fold_in(jax.random.key(seed), 7)
         for k in jax.random.split(key, self.cfg.max_steps):
-            carry, out = act(carry, self.state.game.obs_robot, done, k)
-            self.state = self.env.step(self.state, out["action"])
+            carry, a = act(carry, self.state.game, done, k)
+            self.state = self.env.step(self.state, a)
             done = self.state.game.done
             if bool(done[0]):
                 return trace, bool(self.state.game.success[0])

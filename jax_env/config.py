@@ -31,6 +31,18 @@ class EnvConfig:
     ik_iterations: int = 4
     ik_damping: float = 0.02
     cmd_leash: float = 0.02           # m: commanded pose kept this close to the real TCP
+    # The grasp primitive: once the closed gripper holds the object between both pads, it stays
+    # closed and lifts at robot_speed (the paper's "closes and lifts"; the policy chooses where and
+    # when to close, not the lift). false: the policy must keep g closed and lift with z itself.
+    auto_lift: bool = True
+    # How a learned robot's action is read (selfplay, evaluation, recordings; the baselines and
+    # the oracle command velocities directly). "target": [x, y, z, θ] is the gripper's goal
+    # relative to the object, as the paper's "3D position and yaw relative to the object" (x, y in
+    # the object's yaw frame within ±target_xy, z from target_z[0] to target_z[1] about the object's
+    # top, θ·π/2 about its yaw), reached at the speed limits; "velocity": the velocity command itself.
+    robot_action: str = "target"
+    target_xy: float = 0.10
+    target_z: tuple[float, float] = (-0.10, 0.20)
     # mover
     mover_area_low: tuple[float, float] = (0.25, -0.45)
     mover_area_high: tuple[float, float] = (0.55, 0.45)
@@ -68,6 +80,10 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in ("ogar", "vanilla"):
             raise ValueError(f"env.reward must be 'ogar' or 'vanilla', got {self.reward!r}")
+        if self.robot_action not in ("target", "velocity"):
+            raise ValueError(f"env.robot_action must be 'target' or 'velocity', got {self.robot_action!r}")
+        if not self.target_xy > 0 or not self.target_z[0] < self.target_z[1]:
+            raise ValueError("env.target_xy must be positive and env.target_z = [low, high] with low < high")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:

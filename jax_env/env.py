@@ -133,6 +133,12 @@ class Env:
         am = a_mover if a_mover is not None else jnp.zeros((a_robot.shape[0], 3))
         return jax.vmap(one)(gm, a_robot, am)
 
+    def robot_action(self, gm: game.Game, a_robot: jax.Array) -> jax.Array:
+        """A learned robot's action as the velocity action `step` takes (EnvConfig.robot_action)."""
+        if self.cfg.robot_action == "velocity":
+            return a_robot
+        return jax.vmap(lambda g, a: game.target_action(self.statics, g, a))(gm, a_robot)
+
     def _post(self, gm: game.Game, qpos, qvel, c_any, c_last):
         gm = jax.vmap(lambda g, *r: game.advance(self.statics, g, *r))(gm, qpos, qvel, c_any, c_last)
         done = gm.done

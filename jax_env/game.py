@@ -171,7 +171,9 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     Robot `[x, y, z, θ, g]` in [-1, 1]: a velocity command in the object's yaw frame, scaled to
     0.15 m/s and 0.75 rad/s, integrated into a commanded TCP pose clipped to the robot area and
     kept within `cmd_leash` of the real TCP; IK turns it into joint-position targets.
-    `g > 0` opens the gripper, otherwise it closes. Mover `[x, y, θ]` in [-1, 1]: the plate's
+    `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a closed gripper that held
+    the object between both pads at the last substep stays closed and lifts (the grasp
+    primitive: the physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's
     velocity over the episode's speed bound, clipped so the plate stays in the mover area.
     """
     cfg, lay = st.cfg, st.layout
@@ -182,11 +184,13 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     tcp, _, _ = fk_jac(st.chain, g.qpos[lay.arm_q])
     d_obj = _clip_norm(a_robot[:3], 1.0) * cfg.robot_speed * dt
     d_world = rot_z(yaw_of(R_obj)) @ d_obj
+    holding = cfg.auto_lift & g.contact_last[0] & g.contact_last[1] & (g.grip < 0.5)
+    d_world = jnp.where(holding, jnp.array([0.0, 0.0, cfg.robot_speed * dt]), d_world)
     cmd = jnp.clip(g.cmd_pos + d_world, jnp.asarray(cfg.robot_area_low), jnp.asarray(cfg.robot_area_high))
     cmd = tcp + _clip_norm(cmd - tcp, cfg.cmd_leash)
     yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -cfg.jaw_yaw_limit, cfg.jaw_yaw_limit)
     q = ik(st, g.q_ik, cmd, yaw)
-    grip = (a_robot[4] > 0).astype(jnp.float32)
+    grip = jnp.where(holding, 0.0, (a_robot[4] > 0).astype(jnp.float32))
     finger = jnp.where(grip > 0, OPEN, CLOSED)
 
     xy, _ = plate_pose(g.qpos, lay)
@@ -197,6 +201,36 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     w = a_mover[2] * g.ratio * cfg.mover_yaw_rate
     ctrl = jnp.concatenate([q, jnp.array([finger, finger]), v, w[None]])
     return g.replace(cmd_pos=cmd, cmd_yaw=yaw, q_ik=q, grip=grip), ctrl
+
+
+def velocity_towards(st: Statics, g: Game, target: jax.Array, yaw_target: jax.Array) -> jax.Array:
+    """The velocity action `[x, y, z, θ]` that moves the commanded TCP pose towards a world
+    target at the speed limits (the arm controller of the oracle and of `target` actions)."""
+    cfg = st.cfg
+    dt = cfg.control_dt
+    yaw_o = yaw_of(quat_to_mat(g.qpos[st.layout.obj_quat]))
+    a_xyz = rot_z(-yaw_o) @ ((target - g.cmd_pos) / (cfg.robot_speed * dt))
+    a_xyz = a_xyz * jnp.minimum(1.0, 1.0 / (jnp.linalg.norm(a_xyz) + 1e-9))
+    # the jaw is symmetric under a half turn: go to the nearer of yaw_target and yaw_target + pi
+    d_yaw = jnp.mod(yaw_target - g.cmd_yaw + jnp.pi / 2, jnp.pi) - jnp.pi / 2
+    a_yaw = jnp.clip(d_yaw / (cfg.robot_yaw_rate * dt), -1.0, 1.0)
+    return jnp.concatenate([a_xyz, a_yaw[None]])
+
+
+def target_action(st: Statics, g: Game, a: jax.Array) -> jax.Array:
+    """A learned robot's `target` action (relative goal, see EnvConfig.robot_action) as the
+    velocity action the environment executes."""
+    cfg, lay = st.cfg, st.layout
+    a = jnp.clip(jnp.nan_to_num(a), -1.0, 1.0)
+    R_o = quat_to_mat(g.qpos[lay.obj_quat])
+    yaw_o = yaw_of(R_o)
+    opos = g.qpos[lay.obj_pos]
+    top = jnp.max(keypoints(opos, R_o, st.half[g.obj_id])[:, 2])
+    lo, hi = cfg.target_z
+    xy = rot_z(yaw_o)[:2, :2] @ (a[:2] * cfg.target_xy)
+    z = top + lo + (a[2] + 1.0) / 2.0 * (hi - lo)
+    target = jnp.concatenate([opos[:2] + xy, z[None]])
+    return jnp.concatenate([velocity_towards(st, g, target, yaw_o + a[3] * jnp.pi / 2), a[4:5]])
 
 
 # ----------------------------------------------------------------------------- observations

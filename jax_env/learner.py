@@ -177,7 +177,9 @@ def _loss(params: Any, st: LearnerState, seg: Segment, adv: jax.Array, target: j
     logp = st.dist.log_prob(dp, seg.raw)
     adv_n = (adv - adv.mean()) / (adv.std() + 1e-8)
     if cfg.algo == "ppo":
-        ratio = jnp.exp(logp - seg.logp)
+        # the log-ratio is bounded before exp: a sample far in the old tail can give exp(> 88) =
+        # inf, and inf * a negative advantage makes the loss -inf and the update NaN
+        ratio = jnp.exp(jnp.clip(logp - seg.logp, -20.0, 20.0))
         pg = -jnp.mean(jnp.minimum(ratio * adv_n, jnp.clip(ratio, 1 - cfg.clip, 1 + cfg.clip) * adv_n))
     else:
         pg = -jnp.mean(logp * adv_n)

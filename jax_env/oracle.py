@@ -12,7 +12,7 @@ import jax.numpy as jnp
 from flax import struct
 
 from . import game
-from .scene import quat_to_mat, rot_z
+from .scene import quat_to_mat
 
 APPROACH_HEIGHT = 0.08
 LIFT = 0.12
@@ -58,12 +58,8 @@ def act_one(st: game.Statics, grasp_pos: jax.Array, grasp_yaw: jax.Array, g: gam
          (o.phase == 2) & (o.timer >= CLOSE_STEPS)],
         [1, 2, 3], o.phase)
     timer = jnp.where(o.phase == 2, o.timer + 1, 0)
-    d = target - g.cmd_pos
-    a_xyz = rot_z(-yaw_o) @ (d / (cfg.robot_speed * dt))
-    a_xyz = a_xyz * jnp.minimum(1.0, 1.0 / (jnp.linalg.norm(a_xyz) + 1e-9))
-    a_yaw = jnp.clip((yaw_t - g.cmd_yaw) / (cfg.robot_yaw_rate * dt), -1.0, 1.0)
     a_g = jnp.where(o.phase >= 2, -1.0, 1.0)
-    return OracleState(phase=nxt, timer=timer), jnp.concatenate([a_xyz, a_yaw[None], a_g[None]])
+    return OracleState(phase=nxt, timer=timer), jnp.concatenate([game.velocity_towards(st, g, target, yaw_t), a_g[None]])
 
 
 def act(st: game.Statics, grasp_pos, grasp_yaw, gm: game.Game, o: OracleState):

@@ -104,7 +104,7 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
             if aug is not None:
                 a_m = jnp.where(((aug.t % aug.repeat) == 0)[:, None], a_m, aug.action)
                 aug = aug.replace(action=a_m, t=aug.t + 1)
-        s = env._step_mjx(c.env, ro["action"], a_m, scripted=mover is None)
+        s = env._step_mjx(c.env, env.robot_action(g, ro["action"]), a_m, scripted=mover is None)
         ng = s.game
         done = ng.terminated | ng.truncated
         ret_r = c.ret_robot + ng.reward_robot
@@ -144,7 +144,8 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
 def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array) -> tuple:
     s, rc, done_prev, finished, success, length, coll, fell = c
     rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
-    s = env._step_mjx(s, ro["action"], None, scripted=True) if env.backend.name == "mjx" else env.step(s, ro["action"])
+    a = env.robot_action(s.game, ro["action"])
+    s = env._step_mjx(s, a, None, scripted=True) if env.backend.name == "mjx" else env.step(s, a)
     g = s.game
     done = g.terminated | g.truncated
     live = ~finished

@@ -29,13 +29,13 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
-from . import learner, selfplay
+from . import devices, learner, selfplay
 from .commands import device_name
 from .config import EnvConfig, PATTERNS, TRAIN_PATTERNS
 from .env import Env
 from .learner import LearnerConfig, LearnerState
 
-TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment"}
+TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]
@@ -165,6 +165,8 @@ class Trainer:
             raise ValueError("batch, unroll and seeds must be positive")
         if len(self.augment) != 3 or self.augment[0] < 0 or min(self.augment[1:]) < 1:
             raise ValueError("augment is [max_delay >= 0, max_hold >= 1, max_repeat >= 1]")
+        # environments split across the local devices (devices.py); 0 = all of them
+        self.mesh = devices.make_mesh(int(cfg.get("devices", 0)), self.batch)
         self.env = Env(self.env_cfg, backend="mjx", patterns=patterns)
         probe = self.env.reset(jax.random.key(0), batch=1).game
         self.obs_robot, self.obs_mover = probe.obs_robot.shape[-1], probe.obs_mover.shape[-1]
@@ -182,7 +184,8 @@ class Trainer:
     # ------------------------------------------------------------------ what Rust asks once
     def info(self) -> str:
         count = lambda st: int(sum(np.prod(x.shape[1:]) for x in jax.tree.leaves(st.params)))
-        return json.dumps({"device": device_name(), "backend": "mjx", "seeds": self.seeds, "batch": self.batch,
+        return json.dumps({"device": device_name(), "devices": devices.count(self.mesh), "backend": "mjx",
+                           "seeds": self.seeds, "batch": self.batch,
                            "unroll": self.unroll, "env_steps_per_iteration": self.seeds * self.batch * self.unroll,
                            "obs_robot": self.obs_robot, "obs_mover": self.obs_mover,
                            "robot_parameters": count(self.robot), "mover_parameters": count(self.mover),
@@ -201,6 +204,7 @@ class Trainer:
         self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug))(
             s, self.robot, mover) if mover is not None else jax.vmap(lambda e, r: selfplay.init_carry(e, r, None))(
             s, self.robot)
+        self.carry = devices.shard(self.carry, self.mesh, B, axis=1)
         self.phase = phase
 
     def _mover_of(self, phase: str) -> LearnerState | None:
@@ -232,8 +236,9 @@ class Trainer:
         f = lambda r, m, c, k: self._iterate_one(r, m, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
         if mover is None:
             r, _, c, m = jax.vmap(lambda r, c, k: f(r, None, c, k))(robot, carry, keys)
-            return r, None, c, m
-        return jax.vmap(f)(robot, mover, carry, keys)
+            return r, None, devices.constrain(c, self.mesh, self.batch, axis=1), m
+        r, mv, c, m = jax.vmap(f)(robot, mover, carry, keys)
+        return r, mv, devices.constrain(c, self.mesh, self.batch, axis=1), m
 
     def iterate(self, iteration: int, gamma_robot: float, gamma_mover: float, lr_robot: float,
                 lr_mover: float, attempt: int = 0) -> str:
@@ -319,6 +324,9 @@ class Trainer:
         robot = self.robot if maps is None else self._load(self.robot, maps, "policy")
         cells = self.env.cells(n, obj=jnp.asarray(objects_, jnp.int32), pattern=jnp.asarray(patterns, jnp.int32),
                                ratio=(jnp.asarray(ratio_lo, jnp.float32), jnp.asarray(ratio_hi, jnp.float32)))
+        # the sweep's slots split across the devices like the training batch (when they divide)
+        mesh = self.mesh if n % devices.count(self.mesh) == 0 else None
+        cells = devices.shard(cells, mesh, n, axis=0)
         r = jax.device_get(self._evaluate(robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps))
         return json.dumps({k: np.asarray(v).astype(int if k == "length" else bool).tolist() for k, v in r.items()})
 

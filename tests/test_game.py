@@ -178,3 +178,45 @@ def test_diverged_physics_truncates_the_episode_with_zero_rewards(native_env):
         np.testing.assert_array_equal(np.asarray(n.qpos), np.asarray(g.qpos))  # the last finite state
     n = game.advance(env.statics, g, g.qpos, g.qvel, c, c)
     assert not bool(n.diverged) and not bool(n.truncated)
+
+
+def test_target_actions_grasp_every_object_and_auto_lift_carries_it(native_env):
+    """The learned robot's action interface: "hover above the object's grasp, descend to it,
+    close" is three constant target actions (from the object table's grasp), and the closed
+    gripper holding the object lifts it (auto_lift). With auto_lift off the same actions never
+    lift the object: success comes from the grasp primitive, not from the target actions.
+    (The power drill's handle grasp sits at the floor of the robot area, where the IK leaves a
+    2 cm error that open-loop constant targets do not correct; the oracle's closed loop does.)"""
+    objs = [o for o in objects.OBJECTS if o.name != "power_drill"]
+    n = len(objs)
+    grasp_pos = np.array([o.grasp_pos for o in objs])
+    grasp_yaw = np.array([o.grasp_yaw for o in objs])
+    half_z = np.array([o.half[2] for o in objs])
+    ids = jnp.asarray([objects.NAMES.index(o.name) for o in objs], jnp.int32)
+    cfg = native_env.cfg
+    lo, hi = cfg.target_z
+    a = np.zeros((n, 5), np.float32)
+    a[:, :2] = grasp_pos[:, :2] / cfg.target_xy
+    a[:, 2] = 2 * (grasp_pos[:, 2] - half_z - lo) / (hi - lo) - 1
+    a[:, 3] = grasp_yaw / (np.pi / 2)
+
+    def run(env):
+        cells = env.cells(n).replace(obj=ids, ratio_lo=jnp.zeros(n), ratio_hi=jnp.zeros(n))
+        s = env.reset(jax.random.key(0), cells=cells)
+        conv = jax.jit(env.robot_action)
+        success, lifted = np.zeros(n, bool), np.zeros(n)
+        for t in range(150):
+            act = a.copy()
+            act[:, 2] = np.where(t < 40, 0.4, a[:, 2])
+            act[:, 4] = 1.0 if t < 80 else -1.0
+            s = env.step(s, conv(s.game, jnp.asarray(act)))
+            success |= np.asarray(s.game.success)
+            z = np.asarray(s.game.qpos[:, env.layout.obj_pos][:, 2] - s.game.obj_z0)
+            lifted = np.maximum(lifted, np.where(np.asarray(s.game.t) > 0, z, 0.0))
+        return success, lifted
+
+    success, _ = run(native_env)
+    assert success.all(), dict(zip([o.name for o in objs], success))
+    no_lift = native_env.__class__(dataclasses.replace(cfg, auto_lift=False), backend="native")
+    success, lifted = run(no_lift)
+    assert not success.any() and (lifted < 0.02).all(), lifted

@@ -550,7 +550,7 @@ fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
 fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32) -> String {
     let f = &cfg.finetune;
     json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
-        "seeds": seeds, "seed": cfg.run.seed, "train_patterns": ["line", "sine", "circle"],
+        "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "train_patterns": ["line", "sine", "circle"],
         "augment": [f.max_delay, f.max_hold, f.max_repeat]})
     .to_string()
 }

@@ -34,6 +34,8 @@ pub struct RunConfig {
     /// Control steps per environment per iteration (one rollout, one update per agent).
     pub unroll: u32,
     pub checkpoint_minutes: f64,
+    /// Local devices the environments are split across (0: all of them; jax_env/devices.py).
+    pub devices: u32,
 }
 
 impl Default for RunConfig {
@@ -46,6 +48,7 @@ impl Default for RunConfig {
             batch: 4096,
             unroll: 32,
             checkpoint_minutes: 5.0,
+            devices: 0,
         }
     }
 }
@@ -259,6 +262,8 @@ impl TrainConfig {
         bad("run", "seeds", (1..=64).contains(&r.seeds), "must be between 1 and 64");
         bad("run", "batch", r.batch >= 1, "must be positive");
         bad("run", "unroll", (1..=1000).contains(&r.unroll), "must be between 1 and 1000");
+        bad("run", "devices", r.devices == 0 || r.batch % r.devices == 0,
+            "must divide the batch (0: all local devices)");
         bad("run", "checkpoint_minutes", r.checkpoint_minutes > 0.0, "must be positive");
         bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
         bad("schedule", "gamma_start", (0.0..1.0).contains(&s.gamma_start), "must be in [0, 1)");
