@@ -32,7 +32,7 @@ cargo-test: $(STAMP)
 	  cargo test --workspace --quiet
 
 pytest: ext
-	$(PY) -m pytest -q tests
+	$(PY) -m pytest -q --durations=12 tests
 
 lint: $(STAMP)
 	cargo clippy --workspace --all-targets -- -D warnings

@@ -161,6 +161,14 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     assert all((run / "policies" / f).exists() for f in ("robot.safetensors", "robot_seed0.safetensors",
                                                              "robot_seed1.safetensors"))
     assert sorted(p.name for p in (run / "pool" / "0").iterdir()) == [m["file"] for m in pool["members"]]
+    # a candidate carries what a policy file needs (the learner config), so a stopped run's
+    # candidates can be evaluated
+    from safetensors import safe_open
+    cand = sorted((run / "candidates").rglob("*.safetensors"))
+    assert cand
+    with safe_open(str(cand[-1]), "np") as f:
+        meta = f.metadata()
+    assert json.loads(meta["learner"])["network"] == "lstm" and int(meta["env_steps"]) > 0
     listing = _run(["pool", "list", str(run)])
     assert listing.returncode == 0 and "3 of 3 members" in listing.stdout and "mover_00019" in listing.stdout
     # a finished run refuses a fresh start in the same folder

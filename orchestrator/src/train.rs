@@ -376,7 +376,12 @@ impl<'py> Run<'py> {
             let maps = self.t.get_state("robot", "policy")?;
             let dir = format!("{it:08}");
             for (i, map) in maps.iter().enumerate() {
-                save_map(&self.candidate_path(&dir, i), map, &HashMap::new())?;
+                // with the learner and env metadata, a candidate of a stopped run is a policy
+                // file `grasparl eval --policy` and `record` accept
+                let mut meta = self.policy_meta(i);
+                meta.remove("selection_success_rate");
+                meta.insert("iteration".to_string(), it.to_string());
+                save_map(&self.candidate_path(&dir, i), map, &meta)?;
             }
             self.st.candidates.retain(|c| c.dir != dir);
             self.st.candidates.push(Candidate { iteration: it, env_steps: self.st.env_steps, dir });
