@@ -113,3 +113,13 @@ def test_rust_fk_fixture_matches_mjx_kinematics():
         p, R = site(jnp.asarray(c["q"], jnp.float32))
         np.testing.assert_allclose(np.asarray(p), c["pos"], atol=2e-5)
         np.testing.assert_allclose(np.asarray(R).reshape(3, 3), c["rot"], atol=2e-5)
+
+
+def test_the_physics_timestep_follows_the_config():
+    """control_dt / substeps is the physics step of every model the backends use (the MJCF's
+    0.005 s is only the default's value)."""
+    from jax_env.config import EnvConfig
+    from jax_env.env import Env
+    env = Env(EnvConfig(control_dt=0.05, substeps=5), backend="native")
+    assert [m.opt.timestep for m in [env.model, *env.object_models]] == [0.01] * (1 + len(objects.OBJECTS))
+    assert env.backend.models[0].opt.timestep == 0.01
