@@ -35,6 +35,7 @@ class EnvConfig:
     # closed and lifts at robot_speed (the paper's "closes and lifts"; the policy chooses where and
     # when to close, not the lift). false: the policy must keep g closed and lift with z itself.
     auto_lift: bool = True
+    grasp_settle_steps: int = 4       # control steps of closing before the lift (0.2 s)
     # How a learned robot's action is read (selfplay, evaluation, recordings; the baselines and
     # the oracle command velocities directly). "target": [x, y, z, θ] is the gripper's goal
     # relative to the object, as the paper's "3D position and yaw relative to the object" (x, y in
@@ -80,6 +81,8 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in ("ogar", "vanilla"):
             raise ValueError(f"env.reward must be 'ogar' or 'vanilla', got {self.reward!r}")
+        if self.grasp_settle_steps < 0:
+            raise ValueError("env.grasp_settle_steps must be 0 or more")
         if self.robot_action not in ("target", "velocity"):
             raise ValueError(f"env.robot_action must be 'target' or 'velocity', got {self.robot_action!r}")
         if not self.target_xy > 0 or not self.target_z[0] < self.target_z[1]:

@@ -60,6 +60,7 @@ class Game:
     cmd_yaw: jax.Array
     q_ik: jax.Array          # [7] last IK solution (warm start, joint targets)
     grip: jax.Array          # 1 open, 0 closed
+    closed_for: jax.Array    # control steps the gripper has been commanded closed in a row
     obj_z0: jax.Array
     mover: movers.MoverState
     cell: Cell
@@ -172,7 +173,8 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     0.15 m/s and 0.75 rad/s, integrated into a commanded TCP pose clipped to the robot area and
     kept within `cmd_leash` of the real TCP; IK turns it into joint-position targets.
     `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a closed gripper that held
-    the object between both pads at the last substep stays closed and lifts (the grasp
+    the object between both pads at the last substep, after closing for `grasp_settle_steps`,
+    stays closed and lifts (the grasp
     primitive: the physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's
     velocity over the episode's speed bound, clipped so the plate stays in the mover area.
     """
@@ -184,13 +186,16 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     tcp, _, _ = fk_jac(st.chain, g.qpos[lay.arm_q])
     d_obj = _clip_norm(a_robot[:3], 1.0) * cfg.robot_speed * dt
     d_world = rot_z(yaw_of(R_obj)) @ d_obj
-    holding = cfg.auto_lift & g.contact_last[0] & g.contact_last[1] & (g.grip < 0.5)
+    # lifting only once the gripper has been closing for grasp_settle_steps: earlier, a heavy
+    # object (the 0.9 kg drill) slips out of fingers that are still closing
+    holding = cfg.auto_lift & g.contact_last[0] & g.contact_last[1] & (g.closed_for >= cfg.grasp_settle_steps)
     d_world = jnp.where(holding, jnp.array([0.0, 0.0, cfg.robot_speed * dt]), d_world)
     cmd = jnp.clip(g.cmd_pos + d_world, jnp.asarray(cfg.robot_area_low), jnp.asarray(cfg.robot_area_high))
     cmd = tcp + _clip_norm(cmd - tcp, cfg.cmd_leash)
     yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -cfg.jaw_yaw_limit, cfg.jaw_yaw_limit)
     q = ik(st, g.q_ik, cmd, yaw)
     grip = jnp.where(holding, 0.0, (a_robot[4] > 0).astype(jnp.float32))
+    closed_for = jnp.where(grip < 0.5, g.closed_for + 1, 0)
     finger = jnp.where(grip > 0, OPEN, CLOSED)
 
     xy, _ = plate_pose(g.qpos, lay)
@@ -200,7 +205,7 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     v = (jnp.clip(xy + v * dt, lo, hi) - xy) / dt
     w = a_mover[2] * g.ratio * cfg.mover_yaw_rate
     ctrl = jnp.concatenate([q, jnp.array([finger, finger]), v, w[None]])
-    return g.replace(cmd_pos=cmd, cmd_yaw=yaw, q_ik=q, grip=grip), ctrl
+    return g.replace(cmd_pos=cmd, cmd_yaw=yaw, q_ik=q, grip=grip, closed_for=closed_for), ctrl
 
 
 def velocity_towards(st: Statics, g: Game, target: jax.Array, yaw_target: jax.Array) -> jax.Array:
@@ -335,6 +340,7 @@ def reset(st: Statics, key: jax.Array, cell: Cell, n_objects: jax.Array,
         qpos=qpos, qvel=jnp.zeros(lay.nv), contact_any=jnp.zeros(len(CONTACT_SENSORS), bool),
         contact_last=jnp.zeros(len(CONTACT_SENSORS), bool),
         obj_id=obj, ratio=ratio, t=jnp.asarray(0, jnp.int32), cmd_pos=geo["tcp"], cmd_yaw=z,
-        q_ik=st.q_home, grip=jnp.ones((), jnp.float32), obj_z0=z0, mover=mst, cell=cell, key=key,
+        q_ik=st.q_home, grip=jnp.ones((), jnp.float32), closed_for=jnp.asarray(0, jnp.int32), obj_z0=z0,
+        mover=mst, cell=cell, key=key,
         obs_robot=obs_r, obs_mover=obs_m, reward_robot=z, reward_mover=z, terminated=f, truncated=f,
         success=f, fell=f, collided=f, in_box=f, d12=z, diverged=f)

@@ -12,6 +12,7 @@ from typing import Any
 
 import jax
 import jax.numpy as jnp
+import numpy as np
 from flax import struct
 
 from . import learner
@@ -79,58 +80,60 @@ def _perceive(a: Augment, obs: jax.Array, start: jax.Array, key: jax.Array) -> A
     return a.replace(delay=delay, hold=hold, repeat=repeat, buf=buf, seen=seen, t=t)
 
 
-def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry,
-            key: jax.Array, steps: int, train_mover: bool = True
-            ) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
-    """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend).
-    `train_mover=False` (a frozen mover) skips the mover's segment."""
-    if env.backend.name != "mjx":
-        raise ValueError("self-play rollouts run on the MJX backend (inside lax.scan)")
+def _act(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry, k: jax.Array):
+    """Both agents' actions for the current observations (the mover's through its perturbation
+    in finetuning); the robot's as the velocity action the environment executes."""
+    k_r, k_m, k_a = jax.random.split(k, 3)
+    g = c.env.game
+    rc, ro = learner.act(robot, c.robot, g.obs_robot, c.done_prev, k_r)
+    aug = c.aug
+    if mover is None:
+        mc, mo, a_m = None, None, None
+    else:
+        obs_m = g.obs_mover
+        if aug is not None:
+            aug = _perceive(aug, obs_m, c.done_prev, k_a)
+            obs_m = aug.seen
+        mc, mo = learner.act(mover, c.mover, obs_m, c.done_prev, k_m)
+        a_m = mo["action"]
+        if aug is not None:
+            a_m = jnp.where(((aug.t % aug.repeat) == 0)[:, None], a_m, aug.action)
+            aug = aug.replace(action=a_m, t=aug.t + 1)
+    return (rc, ro, mc, mo, aug), env.robot_action(g, ro["action"]), a_m
 
-    def step(c: Carry, k):
-        k_r, k_m, k_a = jax.random.split(k, 3)
-        g = c.env.game
-        rc, ro = learner.act(robot, c.robot, g.obs_robot, c.done_prev, k_r)
-        aug = c.aug
-        if mover is None:
-            mc, mo, a_m = None, None, None
-        else:
-            obs_m = g.obs_mover
-            if aug is not None:
-                aug = _perceive(aug, obs_m, c.done_prev, k_a)
-                obs_m = aug.seen
-            mc, mo = learner.act(mover, c.mover, obs_m, c.done_prev, k_m)
-            a_m = mo["action"]
-            if aug is not None:
-                a_m = jnp.where(((aug.t % aug.repeat) == 0)[:, None], a_m, aug.action)
-                aug = aug.replace(action=a_m, t=aug.t + 1)
-        s = env._step_mjx(c.env, env.robot_action(g, ro["action"]), a_m, scripted=mover is None)
-        ng = s.game
-        done = ng.terminated | ng.truncated
-        ret_r = c.ret_robot + ng.reward_robot
-        ret_m = c.ret_mover + ng.reward_mover
-        out = {"obs_r": g.obs_robot, "obs_m": g.obs_mover, "done_prev": c.done_prev, "robot": ro,
-               "mover": mo if train_mover else None,
-               "r_r": ng.reward_robot, "r_m": ng.reward_mover, "term": ng.terminated, "trunc": ng.truncated,
-               "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0),
-               "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0),
-               "diverged": ng.diverged}
-        nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
-                   ret_mover=jnp.where(done, 0.0, ret_m), aug=aug)
-        return nc, out
 
-    c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
+def _after(c: Carry, acted: tuple, s: State, train_mover: bool) -> tuple[Carry, dict]:
+    """The bookkeeping of one step: returns, done flags and what the segments record."""
+    rc, ro, mc, mo, aug = acted
+    g, ng = c.env.game, s.game
+    done = ng.terminated | ng.truncated
+    ret_r = c.ret_robot + ng.reward_robot
+    ret_m = c.ret_mover + ng.reward_mover
+    out = {"obs_r": g.obs_robot, "obs_m": g.obs_mover, "done_prev": c.done_prev, "robot": ro,
+           "mover": mo if train_mover else None,
+           "r_r": ng.reward_robot, "r_m": ng.reward_mover, "term": ng.terminated, "trunc": ng.truncated,
+           "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0),
+           "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0),
+           "diverged": ng.diverged}
+    nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
+               ret_mover=jnp.where(done, 0.0, ret_m), aug=aug)
+    return nc, out
+
+
+def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0: Carry, c_end: Carry,
+            o: dict, key: jax.Array, train_mover: bool):
+    """Both agents' segments (time major) and the rollout statistics from the stacked steps."""
     k_b = jax.random.fold_in(key, 1)
     _, rb = learner.act(robot, c_end.robot, c_end.env.game.obs_robot, c_end.done_prev, k_b)
     seg_r = learner.Segment(obs=o["obs_r"], done_prev=o["done_prev"], raw=o["robot"]["raw"], logp=o["robot"]["logp"],
                             value=o["robot"]["value"], reward=o["r_r"], terminated=o["term"], truncated=o["trunc"],
-                            carry0=c.robot, bootstrap=rb["value"])
+                            carry0=c0.robot, bootstrap=rb["value"])
     seg_m = None
     if mover is not None and train_mover:
         _, mb = learner.act(mover, c_end.mover, c_end.env.game.obs_mover, c_end.done_prev, k_b)
         seg_m = learner.Segment(obs=o["obs_m"], done_prev=o["done_prev"], raw=o["mover"]["raw"],
                                 logp=o["mover"]["logp"], value=o["mover"]["value"], reward=o["r_m"],
-                                terminated=o["term"], truncated=o["trunc"], carry0=c.mover, bootstrap=mb["value"])
+                                terminated=o["term"], truncated=o["trunc"], carry0=c0.mover, bootstrap=mb["value"])
     n_done = o["done"].sum()
     episodes = jnp.maximum(n_done, 1)
     stats = {"episodes": n_done, "success_rate": o["success"].sum() / episodes,
@@ -138,7 +141,67 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
              "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
              "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean(),
              "diverged": o["diverged"].sum()}
+    return seg_r, seg_m, stats
+
+
+def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry,
+            key: jax.Array, steps: int, train_mover: bool = True
+            ) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
+    """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend).
+    `train_mover=False` (a frozen mover) skips the mover's segment."""
+    if env.backend.name != "mjx":
+        raise ValueError("rollout runs on the MJX backend (inside lax.scan); see NativeRollout")
+
+    def step(c: Carry, k):
+        acted, a_r, a_m = _act(env, robot, mover, c, k)
+        s = env._step_mjx(c.env, a_r, a_m, scripted=mover is None)
+        return _after(c, acted, s, train_mover)
+
+    c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
+    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover)
     return c_end, seg_r, seg_m, stats
+
+
+class NativeRollout:
+    """The same rollout on the native MuJoCo CPU backend: the physics is C code outside JAX, so
+    each step is a jitted act, `mujoco.rollout` of the batch, and a jitted bookkeeping step; the
+    game logic and the segments are those of `rollout`. The carry's physics state stays numpy
+    (float64), outside every jitted function."""
+
+    def __init__(self, env: Env, train_mover: bool):
+        if env.backend.name != "native":
+            raise ValueError("NativeRollout needs the native backend")
+        self.env, self.train_mover = env, train_mover
+
+        def act(robot, mover, c, k):
+            acted, a_r, a_m = _act(env, robot, mover, c, k)
+            gm, ctrl = env._pre(c.env.game, a_r, a_m, scripted=mover is None)
+            return acted, gm, ctrl
+
+        def post(c, acted, gm, qpos, qvel, c_any, c_last):
+            new, fo_r, fo_m, ft = env._post(gm, qpos, qvel, c_any, c_last)
+            s = State(game=new, phys=None, final_obs_robot=fo_r, final_obs_mover=fo_m, final_t=ft)
+            return _after(c, acted, s, train_mover)
+
+        self._act = jax.jit(act)
+        self._post = jax.jit(post)
+        self._finish = jax.jit(lambda r, m, c0, c1, o, k: _finish(r, m, c0, c1, o, k, train_mover))
+
+    def __call__(self, robot, mover, c: Carry, key: jax.Array, steps: int):
+        phys = c.env.phys
+        c = c.replace(env=c.env.replace(phys=None))
+        c0, outs = c, []
+        backend = self.env.backend
+        for k in jax.random.split(key, steps):
+            acted, gm, ctrl = self._act(robot, mover, c, k)
+            phys, qpos, qvel, c_any, c_last = backend.step(phys, np.asarray(ctrl), np.asarray(gm.obj_id))
+            c, out = self._post(c, acted, gm, qpos, qvel, c_any, c_last)
+            g = c.env.game
+            phys = backend.reset_where(np.asarray(g.terminated | g.truncated), phys, np.asarray(g.qpos, np.float64))
+            outs.append(out)
+        o = jax.tree.map(lambda *x: jnp.stack(x), *outs)
+        seg_r, seg_m, stats = self._finish(robot, mover, c0, c, o, key)
+        return c.replace(env=c.env.replace(phys=phys)), seg_r, seg_m, stats
 
 
 def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array) -> tuple:

@@ -35,7 +35,8 @@ from .config import EnvConfig, PATTERNS, TRAIN_PATTERNS
 from .env import Env
 from .learner import LearnerConfig, LearnerState
 
-TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices"}
+TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
+                "backend"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]
@@ -165,9 +166,14 @@ class Trainer:
             raise ValueError("batch, unroll and seeds must be positive")
         if len(self.augment) != 3 or self.augment[0] < 0 or min(self.augment[1:]) < 1:
             raise ValueError("augment is [max_delay >= 0, max_hold >= 1, max_repeat >= 1]")
+        # "mjx": everything inside jit on any device; "native": MuJoCo's C physics on the CPU cores
+        # (selfplay.NativeRollout), the learners still in JAX
+        self.backend = str(cfg.get("backend", "mjx"))
+        if self.backend not in ("mjx", "native"):
+            raise ValueError(f"backend must be 'mjx' or 'native', got {self.backend!r}")
         # environments split across the local devices (devices.py); 0 = all of them
-        self.mesh = devices.make_mesh(int(cfg.get("devices", 0)), self.batch)
-        self.env = Env(self.env_cfg, backend="mjx", patterns=patterns)
+        self.mesh = devices.make_mesh(int(cfg.get("devices", 0)), self.batch) if self.backend == "mjx" else None
+        self.env = Env(self.env_cfg, backend=self.backend, patterns=patterns)
         probe = self.env.reset(jax.random.key(0), batch=1).game
         self.obs_robot, self.obs_mover = probe.obs_robot.shape[-1], probe.obs_mover.shape[-1]
         base = jax.random.key(self.seed)
@@ -180,11 +186,13 @@ class Trainer:
         self.carry: selfplay.Carry | None = None
         self._iterate = jax.jit(self._iterate_all, static_argnames=("phase",))
         self._evaluate = jax.jit(self._evaluate_all, static_argnames=("steps",))
+        self._learn_j = jax.jit(self._learn, static_argnames=("train_mover",))
+        self._native: dict[bool, selfplay.NativeRollout] = {}
 
     # ------------------------------------------------------------------ what Rust asks once
     def info(self) -> str:
         count = lambda st: int(sum(np.prod(x.shape[1:]) for x in jax.tree.leaves(st.params)))
-        return json.dumps({"device": device_name(), "devices": devices.count(self.mesh), "backend": "mjx",
+        return json.dumps({"device": device_name(), "devices": devices.count(self.mesh), "backend": self.backend,
                            "seeds": self.seeds, "batch": self.batch,
                            "unroll": self.unroll, "env_steps_per_iteration": self.seeds * self.batch * self.unroll,
                            "obs_robot": self.obs_robot, "obs_mover": self.obs_mover,
@@ -198,14 +206,20 @@ class Trainer:
             raise ValueError(f"unknown phase {phase!r}; choose from {', '.join(PHASES)}")
         S, B = self.seeds, self.batch
         s = self.env.reset(jax.random.fold_in(jax.random.key(self.seed), 1000 + reset_seed), batch=S * B)
-        s = jax.tree.map(lambda x: x.reshape((S, B) + x.shape[1:]), s)
         mover = self._mover_of(phase)
         aug = self.augment if phase == "finetune" else None
+        self.phase = phase
+        if self.backend == "native":
+            # one carry per seed (its physics state numpy, outside jit); seeds run one after another
+            part = lambda i: jax.tree.map(lambda x: x[i * B:(i + 1) * B], s)
+            self.carry = [selfplay.init_carry(part(i), _index(self.robot, i),
+                                              None if mover is None else _index(mover, i), aug) for i in range(S)]
+            return
+        s = jax.tree.map(lambda x: x.reshape((S, B) + x.shape[1:]), s)
         self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug))(
             s, self.robot, mover) if mover is not None else jax.vmap(lambda e, r: selfplay.init_carry(e, r, None))(
             s, self.robot)
         self.carry = devices.shard(self.carry, self.mesh, B, axis=1)
-        self.phase = phase
 
     def _mover_of(self, phase: str) -> LearnerState | None:
         """The learning mover, none (scripted movers) or the frozen pool opponent."""
@@ -218,6 +232,12 @@ class Trainer:
         robot = learner.set_learning_rate(robot, lr_r)
         carry, seg_r, seg_m, stats = selfplay.rollout(self.env, robot, mover, carry, k_roll, self.unroll,
                                                       train_mover=train_mover)
+        robot, mover, metrics = self._learn(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
+                                            train_mover)
+        return robot, mover, carry, metrics
+
+    def _learn(self, robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m, train_mover: bool):
+        """Both agents' updates on their segments (one seed), with the finiteness checks."""
         # where a non-finite update came from: the rollout (physics, observations) or the learner
         rollout_ok = _all_finite((seg_r.obs, seg_r.reward, seg_r.value, seg_r.logp, seg_r.raw))
         robot, m_r = learner.update(robot, seg_r, k_r, gamma_r)
@@ -230,7 +250,27 @@ class Trainer:
             metrics.update({f"mover_{k}": v for k, v in m_m.items()})
             finite = finite & _all_finite(mover.params) & _all_finite(m_m)
         metrics["finite"] = finite
-        return robot, mover, carry, metrics
+        return robot, mover, metrics
+
+    def _iterate_native(self, keys, gamma_r, gamma_m, lr_r, lr_m):
+        """One iteration on the native backend: per seed, the Python-stepped rollout and the
+        jitted update, with the keys and the update of `_iterate_one`."""
+        train_mover = self.phase == "adversarial"
+        if train_mover not in self._native:
+            self._native[train_mover] = selfplay.NativeRollout(self.env, train_mover)
+        roll = self._native[train_mover]
+        movers = self._mover_of(self.phase)
+        out = []
+        for i in range(self.seeds):
+            k_roll, k_r, k_m = jax.random.split(keys[i], 3)
+            robot = learner.set_learning_rate(_index(self.robot, i), lr_r)
+            mover = None if movers is None else _index(movers, i)
+            self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll, self.unroll)
+            out.append(self._learn_j(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
+                                     train_mover=train_mover))
+        robot = _stack([o[0] for o in out])
+        mover = None if movers is None else (_stack([o[1] for o in out]) if train_mover else movers)
+        return robot, mover, self.carry, _stack([o[2] for o in out])
 
     def _iterate_all(self, robot, mover, carry, keys, gamma_r, gamma_m, lr_r, lr_m, phase: str):
         f = lambda r, m, c, k: self._iterate_one(r, m, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
@@ -251,9 +291,11 @@ class Trainer:
         keys = jax.vmap(fold)(self.keys)
         mover = self._mover_of(self.phase)
         t0 = time.perf_counter()
-        robot, mover, carry, metrics = self._iterate(self.robot, mover, self.carry, keys, jnp.float32(gamma_robot),
-                                                     jnp.float32(gamma_mover), jnp.float32(lr_robot),
-                                                     jnp.float32(lr_mover), phase=self.phase)
+        args = (jnp.float32(gamma_robot), jnp.float32(gamma_mover), jnp.float32(lr_robot), jnp.float32(lr_mover))
+        if self.backend == "native":
+            robot, mover, carry, metrics = self._iterate_native(keys, *args)
+        else:
+            robot, mover, carry, metrics = self._iterate(self.robot, mover, self.carry, keys, *args, phase=self.phase)
         metrics = jax.device_get(metrics)
         seconds = time.perf_counter() - t0
         self.robot, self.carry = robot, carry
@@ -301,6 +343,9 @@ class Trainer:
             B = self.batch
             fresh = learner.init_carry(self.mover_cfg, self.obs_mover, B)
             # a new opponent starts from a fresh recurrent state (its episodes restart too)
+            if self.backend == "native":
+                self.carry = [c.replace(mover=fresh) for c in self.carry]
+                return
             self.carry = self.carry.replace(mover=jax.tree.map(lambda x: jnp.broadcast_to(x, (self.seeds,) + x.shape),
                                                                fresh))
 
@@ -324,10 +369,16 @@ class Trainer:
         robot = self.robot if maps is None else self._load(self.robot, maps, "policy")
         cells = self.env.cells(n, obj=jnp.asarray(objects_, jnp.int32), pattern=jnp.asarray(patterns, jnp.int32),
                                ratio=(jnp.asarray(ratio_lo, jnp.float32), jnp.asarray(ratio_hi, jnp.float32)))
-        # the sweep's slots split across the devices like the training batch (when they divide)
-        mesh = self.mesh if n % devices.count(self.mesh) == 0 else None
-        cells = devices.shard(cells, mesh, n, axis=0)
-        r = jax.device_get(self._evaluate(robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps))
+        if self.backend == "native":
+            key, steps = jax.random.key(seed), self.env_cfg.max_steps
+            per_seed = [selfplay.evaluate(self.env, _index(robot, i), self.env.reset(key, cells=cells),
+                                          jax.random.fold_in(key, 7), steps) for i in range(self.seeds)]
+            r = jax.device_get(_stack(per_seed))
+        else:
+            # the sweep's slots split across the devices like the training batch (when they divide)
+            mesh = self.mesh if n % devices.count(self.mesh) == 0 else None
+            cells = devices.shard(cells, mesh, n, axis=0)
+            r = jax.device_get(self._evaluate(robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps))
         return json.dumps({k: np.asarray(v).astype(int if k == "length" else bool).tolist() for k, v in r.items()})
 
 

@@ -51,3 +51,30 @@ def test_rollout_against_scripted_movers():
     plate = np.asarray(c.env.game.qpos[:, 9:11] - s.game.qpos[:, 9:11])
     assert np.all(np.linalg.norm(plate, axis=1) > 0) or np.all(np.asarray(s.game.ratio) == 0)
     assert int(stats["episodes"]) == 0 and np.asarray(seg_r.done_prev)[0].all()
+
+
+def test_native_rollout_matches_the_mjx_rollout():
+    """The CPU training path (NativeRollout: MuJoCo's C physics, Python-stepped) gives the MJX
+    rollout's segments: same bookkeeping exactly, the same rewards to the two engines' tolerance."""
+    cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
+    B, T = 3, 8
+    segs = {}
+    for backend in ("mjx", "native"):
+        env = Env(EnvConfig(max_steps=6), backend=backend)
+        robot = learner.init(jax.random.key(0), cfg, 37, 5)
+        mover = learner.init(jax.random.key(1), cfg, 40, 3)
+        c = selfplay.init_carry(env.reset(jax.random.key(2), batch=B), robot, mover)
+        if backend == "mjx":
+            roll = jax.jit(functools.partial(selfplay.rollout, env), static_argnames=("steps",))
+            c, seg_r, seg_m, stats = roll(robot, mover, c, jax.random.key(3), steps=T)
+        else:
+            c, seg_r, seg_m, stats = selfplay.NativeRollout(env, train_mover=True)(robot, mover, c, jax.random.key(3), T)
+            assert isinstance(c.env.phys, np.ndarray) and c.env.phys.dtype == np.float64
+        segs[backend] = (seg_r, seg_m, stats)
+    (r_j, m_j, s_j), (r_n, m_n, s_n) = segs["mjx"], segs["native"]
+    for a, b in ((r_j, r_n), (m_j, m_n)):
+        assert a.obs.shape == b.obs.shape and a.raw.shape == b.raw.shape
+        np.testing.assert_array_equal(np.asarray(a.done_prev), np.asarray(b.done_prev))
+        np.testing.assert_array_equal(np.asarray(a.truncated), np.asarray(b.truncated))
+        np.testing.assert_allclose(np.asarray(a.reward), np.asarray(b.reward), atol=5e-3)
+    assert int(s_j["episodes"]) == int(s_n["episodes"]) == B

@@ -174,3 +174,25 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     # a finished run refuses a fresh start in the same folder
     again = _run(["train", "--config", str(cfg), "--out", str(run)])
     assert again.returncode != 0 and "--resume" in again.stderr
+
+
+def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path):
+    """`run.backend = "native"` (MuJoCo's C engine stepped from Python, learners in JAX): the
+    smoke run goes through training, selection and finetuning to its policies, and
+    `bench train --backend native` prints the figures of that path."""
+    text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
+    cfg = tmp_path / "smoke_native.toml"
+    cfg.write_text(text)
+    r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run"), "--quiet", "--json"])
+    assert r.returncode == 0, r.stderr[-2000:]
+    summary = json.loads(r.stdout)
+    assert summary["finished"] and summary["phase"] == "done"
+    assert (tmp_path / "run" / "policies" / "robot.safetensors").exists()
+    lines = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    its = [m for m in lines if "event" not in m]
+    assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
+    assert all(np.isfinite(m["robot_policy_loss"]).all() for m in its)
+    b = _run(["bench", "train", "--config", str(cfg), "--batch", "4", "--iterations", "1", "--json"])
+    assert b.returncode == 0, b.stderr[-2000:]
+    rows = json.loads(b.stdout)
+    assert [(x["backend"], x["batch"]) for x in rows] == [("native", 4)] and rows[0]["env_steps_per_s"] > 0

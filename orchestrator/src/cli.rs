@@ -224,6 +224,9 @@ pub struct BenchTrainArgs {
     pub iterations: u64,
     #[arg(long)]
     pub seeds: Option<u32>,
+    /// Physics backends to time (overrides the config's run.backend), e.g. `mjx,native`.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub backend: Vec<crate::train_config::Physics>,
     #[arg(long)]
     pub json: bool,
 }
@@ -728,18 +731,25 @@ fn dispatch(py: Python<'_>, command: Command) -> Result<i32> {
             if a.iterations == 0 || a.batch.contains(&0) || a.seeds == Some(0) {
                 bail!("--iterations, --batch and --seeds must be positive");
             }
-            let rows = crate::train::bench_train(py, &a.config, &a.batch, a.iterations, a.seeds)?;
+            let rows = crate::train::bench_train(py, &a.config, &a.batch, &a.backend, a.iterations, a.seeds)?;
             if a.json {
                 println!("{}", serde_json::to_string_pretty(&rows)?);
             } else {
                 println!(
-                    "{:<28} {:>6} {:>6} {:>7} {:>12} {:>14} {:>10}",
-                    "device", "seeds", "batch", "unroll", "s/iteration", "env steps/s", "compile s"
+                    "{:<28} {:>7} {:>6} {:>6} {:>7} {:>12} {:>14} {:>10}",
+                    "device", "physics", "seeds", "batch", "unroll", "s/iteration", "env steps/s", "compile s"
                 );
                 for r in &rows {
                     println!(
-                        "{:<28} {:>6} {:>6} {:>7} {:>12.3} {:>14.0} {:>10.1}",
-                        r.device, r.seeds, r.batch, r.unroll, r.seconds_per_iteration, r.env_steps_per_s, r.compile_s
+                        "{:<28} {:>7} {:>6} {:>6} {:>7} {:>12.3} {:>14.0} {:>10.1}",
+                        r.device,
+                        format!("{:?}", r.backend).to_lowercase(),
+                        r.seeds,
+                        r.batch,
+                        r.unroll,
+                        r.seconds_per_iteration,
+                        r.env_steps_per_s,
+                        r.compile_s
                     );
                 }
             }

@@ -555,7 +555,7 @@ fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
 fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32) -> String {
     let f = &cfg.finetune;
     json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
-        "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "train_patterns": ["line", "sine", "circle"],
+        "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
         "augment": [f.max_delay, f.max_hold, f.max_repeat]})
     .to_string()
 }
@@ -745,6 +745,7 @@ pub fn pool_list(run: &Path) -> Result<String> {
 #[derive(Debug, Serialize)]
 pub struct TrainBench {
     pub device: String,
+    pub backend: crate::train_config::Physics,
     pub mode: Mode,
     pub seeds: u32,
     pub batch: u32,
@@ -762,15 +763,18 @@ pub fn bench_train(
     py: Python<'_>,
     config: &Path,
     batches: &[u32],
+    backends: &[crate::train_config::Physics],
     iterations: u64,
     seeds: Option<u32>,
 ) -> Result<Vec<TrainBench>> {
-    let (cfg, _) = load_config(py, config)?;
+    let (mut cfg, _) = load_config(py, config)?;
     let batches = if batches.is_empty() { vec![cfg.run.batch] } else { batches.to_vec() };
+    let backends = if backends.is_empty() { vec![cfg.run.backend] } else { backends.to_vec() };
     let seeds = seeds.unwrap_or(cfg.run.seeds);
     let phase = if cfg.run.mode == Mode::Adversarial { "adversarial" } else { "scripted" };
     let mut rows = Vec::new();
-    for b in batches {
+    for (backend, b) in backends.iter().flat_map(|k| batches.iter().map(move |b| (*k, *b))) {
+        cfg.run.backend = backend;
         let t = PyTrainer::new(py, &trainer_config(&cfg, b, seeds))?;
         t.start(phase, 0)?;
         let lr = cfg.schedule.learning_rate;
@@ -788,6 +792,7 @@ pub fn bench_train(
         let med = secs[secs.len() / 2];
         rows.push(TrainBench {
             device: t.info.device.clone(),
+            backend,
             mode: cfg.run.mode,
             seeds,
             batch: b,

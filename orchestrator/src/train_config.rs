@@ -20,6 +20,16 @@ pub enum Mode {
     Scripted,
 }
 
+/// Where the physics of training runs.
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq, clap::ValueEnum)]
+#[serde(rename_all = "snake_case")]
+pub enum Physics {
+    /// MJX inside jit, on any device (the accelerator's path).
+    Mjx,
+    /// MuJoCo's C engine on the CPU cores (about 10x MJX on a CPU), the learners still in JAX.
+    Native,
+}
+
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
@@ -36,6 +46,7 @@ pub struct RunConfig {
     pub checkpoint_minutes: f64,
     /// Local devices the environments are split across (0: all of them; jax_env/devices.py).
     pub devices: u32,
+    pub backend: Physics,
 }
 
 impl Default for RunConfig {
@@ -49,6 +60,7 @@ impl Default for RunConfig {
             unroll: 32,
             checkpoint_minutes: 5.0,
             devices: 0,
+            backend: Physics::Mjx,
         }
     }
 }
