@@ -172,11 +172,11 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     Robot `[x, y, z, θ, g]` in [-1, 1]: a velocity command in the object's yaw frame, scaled to
     0.15 m/s and 0.75 rad/s, integrated into a commanded TCP pose clipped to the robot area and
     kept within `cmd_leash` of the real TCP; IK turns it into joint-position targets.
-    `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a closed gripper that held
-    the object between both pads at the last substep, after closing for `grasp_settle_steps`,
-    stays closed and lifts (the grasp
-    primitive: the physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's
-    velocity over the episode's speed bound, clipped so the plate stays in the mover area.
+    `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a gripper that has been
+    closing for `grasp_settle_steps` and held the object between both pads at the last substep
+    stays closed and lifts (the grasp primitive: the physics still decides whether the object
+    comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's velocity over the episode's speed
+    bound, clipped so the plate stays in the mover area.
     """
     cfg, lay = st.cfg, st.layout
     dt = cfg.control_dt

@@ -171,7 +171,7 @@ class NativeRollout:
     def __init__(self, env: Env, train_mover: bool):
         if env.backend.name != "native":
             raise ValueError("NativeRollout needs the native backend")
-        self.env, self.train_mover = env, train_mover
+        self.env = env
 
         def act(robot, mover, c, k):
             acted, a_r, a_m = _act(env, robot, mover, c, k)

@@ -371,8 +371,9 @@ class Trainer:
                                ratio=(jnp.asarray(ratio_lo, jnp.float32), jnp.asarray(ratio_hi, jnp.float32)))
         if self.backend == "native":
             key, steps = jax.random.key(seed), self.env_cfg.max_steps
-            per_seed = [selfplay.evaluate(self.env, _index(robot, i), self.env.reset(key, cells=cells),
-                                          jax.random.fold_in(key, 7), steps) for i in range(self.seeds)]
+            s = self.env.reset(key, cells=cells)  # every seed plays the same episodes (states are not mutated)
+            per_seed = [selfplay.evaluate(self.env, _index(robot, i), s, jax.random.fold_in(key, 7), steps)
+                        for i in range(self.seeds)]
             r = jax.device_get(_stack(per_seed))
         else:
             # the sweep's slots split across the devices like the training batch (when they divide)

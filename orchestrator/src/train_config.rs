@@ -46,6 +46,7 @@ pub struct RunConfig {
     pub checkpoint_minutes: f64,
     /// Local devices the environments are split across (0: all of them; jax_env/devices.py).
     pub devices: u32,
+    /// Where the training physics runs (`mjx` or `native`).
     pub backend: Physics,
 }
 
