@@ -172,10 +172,10 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     Robot `[x, y, z, θ, g]` in [-1, 1]: a velocity command in the object's yaw frame, scaled to
     0.15 m/s and 0.75 rad/s, integrated into a commanded TCP pose clipped to the robot area and
     kept within `cmd_leash` of the real TCP; IK turns it into joint-position targets.
-    `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a gripper that has been
-    closing for `grasp_settle_steps` and held the object between both pads at the last substep
-    stays closed and lifts (the grasp primitive: the physics still decides whether the object
-    comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's velocity over the episode's speed
+    `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a close command holds for
+    `grasp_settle_steps`, and a gripper that has been closing that long and held the object
+    between both pads at the last substep stays closed and lifts (the grasp primitive: the
+    physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's velocity over the episode's speed
     bound, clipped so the plate stays in the mover area.
     """
     cfg, lay = st.cfg, st.layout
@@ -194,7 +194,10 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     cmd = tcp + _clip_norm(cmd - tcp, cfg.cmd_leash)
     yaw = jnp.clip(g.cmd_yaw + a_robot[3] * cfg.robot_yaw_rate * dt, -cfg.jaw_yaw_limit, cfg.jaw_yaw_limit)
     q = ik(st, g.q_ik, cmd, yaw)
-    grip = jnp.where(holding, 0.0, (a_robot[4] > 0).astype(jnp.float32))
+    # a close command commits to grasp_settle_steps of closing (the primitive "closes, then
+    # lifts"): a policy exploring g then tries whole grasps rather than flickering fingers
+    committed = cfg.auto_lift & (g.closed_for > 0) & (g.closed_for < cfg.grasp_settle_steps)
+    grip = jnp.where(holding | committed, 0.0, (a_robot[4] > 0).astype(jnp.float32))
     closed_for = jnp.where(grip < 0.5, g.closed_for + 1, 0)
     finger = jnp.where(grip > 0, OPEN, CLOSED)
 

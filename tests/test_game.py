@@ -220,3 +220,23 @@ def test_target_actions_grasp_every_object_and_auto_lift_carries_it(native_env):
     no_lift = native_env.__class__(dataclasses.replace(cfg, auto_lift=False), backend="native")
     success, lifted = run(no_lift)
     assert not success.any() and (lifted < 0.02).all(), lifted
+
+
+def test_a_close_command_commits_to_the_settle_steps(native_env):
+    """One close command (g <= 0) amid open ones closes the gripper for grasp_settle_steps
+    control steps (a whole grasp attempt); without auto_lift the gripper follows g at once."""
+    def grips(env):
+        s = env.reset(jax.random.key(0), 1)
+        out = []
+        for t in range(10):
+            act = np.zeros((1, 5), np.float32)
+            act[:, 4] = -1.0 if t == 2 else 1.0
+            s = env.step(s, jnp.asarray(act))
+            out.append(float(s.game.grip[0]))
+        return out
+
+    k = native_env.cfg.grasp_settle_steps
+    assert k >= 2
+    assert grips(native_env) == [1.0, 1.0] + [0.0] * k + [1.0] * (8 - k)
+    no_lift = native_env.__class__(dataclasses.replace(native_env.cfg, auto_lift=False), backend="native")
+    assert grips(no_lift) == [1.0, 1.0, 0.0] + [1.0] * 7

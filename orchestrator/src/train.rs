@@ -65,8 +65,6 @@ pub struct RunState {
     /// Iterations done in the current phase.
     pub iteration: u64,
     pub env_steps: u64,
-    /// Control steps per environment so far: the clock of the γ1 curriculum.
-    pub steps_per_env: u64,
     pub wall_s: f64,
     pub pools: Vec<Pool>,
     pub candidates: Vec<Candidate>,
@@ -290,7 +288,7 @@ impl<'py> Run<'py> {
             if inject == Some(it) && self.st.rollbacks == 0 && phase == Phase::Train {
                 self.t.inject_nan()?;
             }
-            let gamma = sched.gamma(self.st.steps_per_env);
+            let gamma = sched.gamma(self.st.env_steps);
             // a rolled-back run draws fresh keys (attempt), so it does not replay the same failure
             let m = self.t.iterate(it, self.st.rollbacks, (gamma, sched.mover_gamma), (lr_r, lr_m))?;
             if !m.finite.iter().all(|f| *f) {
@@ -319,7 +317,6 @@ impl<'py> Run<'py> {
             }
             self.st.iteration += 1;
             self.st.env_steps += self.per_iter();
-            self.st.steps_per_env += self.cfg.run.unroll as u64;
             // throughput counts every seed's environments
             let sps = self.t.info.env_steps_per_iteration as f64 / m.seconds.max(1e-9);
             let mut line = json!({"phase": phase, "iteration": self.st.iteration, "env_steps": self.st.env_steps,
@@ -631,7 +628,6 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             phase: Phase::Train,
             iteration: 0,
             env_steps: 0,
-            steps_per_env: 0,
             wall_s: 0.0,
             pools: (0..n_pools).map(|_| Pool::new(cfg.pool.capacity, cfg.pool.eviction)).collect(),
             candidates: Vec::new(),

@@ -73,7 +73,8 @@ pub struct ScheduleConfig {
     pub train_env_steps: u64,
     /// Environment steps (per seed) of finetuning against the pool (0: no finetuning).
     pub finetune_env_steps: u64,
-    /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = control steps per environment.
+    /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = env steps of the seed so far (all
+    /// of its environments: the paper's global step count, so the schedule is batch-independent).
     pub gamma_start: f64,
     pub gamma_growth: f64,
     pub gamma_max: f64,
@@ -98,7 +99,7 @@ impl Default for ScheduleConfig {
 }
 
 impl ScheduleConfig {
-    /// The robot's discount after `t` control steps per environment.
+    /// The robot's discount after `t` env steps (per seed).
     pub fn gamma(&self, t: u64) -> f64 {
         (self.gamma_start + self.gamma_growth * t as f64).min(self.gamma_max)
     }
