@@ -138,10 +138,10 @@ def figure_patterns(out: str = "docs/patterns.png", episodes: int = 6, seed: int
     return json.dumps({"out": str(path)})
 
 
-def figure_curves(runs: list[list[str]], out: str = "docs/learning_curve.png") -> str:
+def figure_curves(runs: list[list[str]], out: str = "docs/learning_curve.png", metric: str = "test") -> str:
     from .figures import curves_figure
 
-    path = curves_figure([(label, run) for label, run in runs], out)
+    path = curves_figure([(label, run) for label, run in runs], out, metric=metric)
     return json.dumps({"out": str(path)})
 
 

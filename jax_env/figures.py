@@ -79,32 +79,57 @@ def patterns_figure(out: str | os.PathLike, episodes: int = 6, seed: int = 0) ->
     return _save(fig, out)
 
 
-def read_curve(run: str | os.PathLike) -> dict:
+def read_curve(run: str | os.PathLike, metric: str = "test", window: int = 8) -> dict:
     """The `monitor` events of a run's metrics.jsonl: test-pattern success rate (mean over the
-    run's seeds) against env steps per seed, with the device and wall time."""
+    run's seeds) against env steps per seed, with the device and wall time. `metric="train"`:
+    the training episodes' success rate instead (episode-weighted over `window` iterations)."""
     path = pathlib.Path(run) / "metrics.jsonl"
     if not path.is_file():
         raise FileNotFoundError(f"{path}: no metrics (is {run} a training run folder?)")
     import json
 
-    mon = [e for e in map(json.loads, path.read_text().splitlines()) if e.get("event") == "monitor"]
+    events = list(map(json.loads, path.read_text().splitlines()))
+    if metric == "train":
+        its = [e for e in events if "event" not in e and "success_rate" in e]
+        if not its:
+            raise ValueError(f"{path}: no training iterations")
+        chunks = [its[i:i + window] for i in range(0, len(its), window)]
+        sr = [sum(np.dot(e["success_rate"], e["episodes"]) for e in c) / max(1.0, sum(np.sum(e["episodes"]) for e in c))
+              for c in chunks]
+        return {"env_steps": np.array([c[-1]["env_steps"] for c in chunks]), "success": np.array(sr),
+                "phase": [c[-1]["phase"] for c in chunks], "wall_s": its[-1]["wall_s"],
+                "device": its[-1].get("device", _device_of(pathlib.Path(run))), "metric": "train"}
+    if metric != "test":
+        raise ValueError(f"metric must be 'test' or 'train', got {metric!r}")
+    mon = [e for e in events if e.get("event") == "monitor"]
     if not mon:
         raise ValueError(f"{path}: no monitor events (set [monitor] every > 0 in the config)")
     return {"env_steps": np.array([e["env_steps"] for e in mon]),
             "success": np.array([np.mean(e["test_success_rate"]) for e in mon]),
             "phase": [e["phase"] for e in mon], "wall_s": mon[-1]["wall_s"],
             "device": mon[-1].get("device", "?"), "episodes": mon[-1]["episodes"],
-            "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"]}
+            "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"], "metric": "test"}
 
 
-def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike) -> pathlib.Path:
-    """Success rate on the test patterns against env steps, one line per (label, run folder)."""
+def _device_of(run: pathlib.Path) -> str:
+    """The device of a finished run (its summary.json), else "?"."""
+    import json
+
+    try:
+        return json.loads((run / "summary.json").read_text()).get("device", "?")
+    except (OSError, ValueError):
+        return "?"
+
+
+def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike, metric: str = "test") -> pathlib.Path:
+    """Success rate against env steps, one line per (label, run folder): on the test patterns
+    (the monitor's evaluations) or, `metric="train"`, of the training episodes."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(7, 4.2))
-    curves = [(label, read_curve(run)) for label, run in runs]
+    curves = [(label, read_curve(run, metric)) for label, run in runs]
     for k, (label, c) in enumerate(curves):
         ax.plot(c["env_steps"] / 1e6, c["success"], "-o", ms=3, color=f"C{k}",
                 label=f"{label} ({c['wall_s'] / 60:.1f} min on {c['device']})")
@@ -117,7 +142,10 @@ def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike) -> pathli
     ax.set_ylim(-0.02, 1.02)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(f"Test patterns ({', '.join(p.replace('_', ' ') for p in c0['patterns'])}), speed ratio "
-                 f"{c0['speed_ratio'][0]:g}-{c0['speed_ratio'][1]:g}, {c0['episodes']} first episodes "
-                 f"over 6 objects", fontsize=9)
+    if metric == "train":
+        ax.set_title("Training episodes (each run's own movers), success rate per 8 iterations", fontsize=9)
+    else:
+        ax.set_title(f"Test patterns ({', '.join(p.replace('_', ' ') for p in c0['patterns'])}), speed ratio "
+                     f"{c0['speed_ratio'][0]:g}-{c0['speed_ratio'][1]:g}, {c0['episodes']} first episodes "
+                     f"over 6 objects", fontsize=9)
     return _save(fig, out)

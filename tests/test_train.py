@@ -99,8 +99,11 @@ def _state(run: pathlib.Path):
 
 
 def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates(tmp_path):
-    """Two robot seeds (vmapped) share one pool (`--population 2`); SIGKILL mid-way, `--resume`."""
+    """Two robot seeds share one pool (`--population 2`); SIGKILL mid-way, `--resume`. On the
+    native physics (the bookkeeping under test is the same for both backends, and MJX's
+    compilation would make this the slowest test by minutes)."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("train_env_steps = 256", "train_env_steps = 640")
+    text = text.replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
     cfg = tmp_path / "smoke.toml"
     cfg.write_text(text)
     run = tmp_path / "run"

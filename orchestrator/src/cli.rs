@@ -256,6 +256,16 @@ pub struct CurvesArgs {
     pub runs: Vec<String>,
     #[arg(long, default_value = "docs/learning_curve.png")]
     pub out: String,
+    /// `test`: the monitor's test-pattern evaluations; `train`: the success rate of the
+    /// training episodes themselves (runs without a monitor), over windows of 8 iterations.
+    #[arg(long, value_enum, default_value = "test")]
+    pub metric: CurveMetric,
+}
+
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
+pub enum CurveMetric {
+    Test,
+    Train,
 }
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
@@ -428,7 +438,7 @@ fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
         let Some((label, dir)) = r.split_once('=') else { bail!("--run {r}: expected LABEL=FOLDER") };
         runs.push(json!([label, dir]));
     }
-    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out})))?;
+    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out, "metric": format!("{:?}", a.metric).to_lowercase()})))?;
     println!("wrote {}", out["out"].as_str().unwrap_or(&a.out));
     Ok(0)
 }
