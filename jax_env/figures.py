@@ -98,7 +98,7 @@ def read_curve(run: str | os.PathLike, metric: str = "test", window: int = 8) ->
               for c in chunks]
         return {"env_steps": np.array([c[-1]["env_steps"] for c in chunks]), "success": np.array(sr),
                 "phase": [c[-1]["phase"] for c in chunks], "wall_s": its[-1]["wall_s"],
-                "device": its[-1].get("device", _device_of(pathlib.Path(run))), "metric": "train"}
+                "device": _device_of(pathlib.Path(run))}
     if metric != "test":
         raise ValueError(f"metric must be 'test' or 'train', got {metric!r}")
     mon = [e for e in events if e.get("event") == "monitor"]
@@ -108,11 +108,11 @@ def read_curve(run: str | os.PathLike, metric: str = "test", window: int = 8) ->
             "success": np.array([np.mean(e["test_success_rate"]) for e in mon]),
             "phase": [e["phase"] for e in mon], "wall_s": mon[-1]["wall_s"],
             "device": mon[-1].get("device", "?"), "episodes": mon[-1]["episodes"],
-            "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"], "metric": "test"}
+            "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"]}
 
 
 def _device_of(run: pathlib.Path) -> str:
-    """The device of a finished run (its summary.json), else "?"."""
+    """The device of a finished run (its summary.json; iteration lines do not carry it), else "?"."""
     import json
 
     try:

@@ -175,8 +175,8 @@ def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tu
     `g > 0` opens the gripper, otherwise it closes; with `auto_lift`, a close command holds for
     `grasp_settle_steps`, and a gripper that has been closing that long and held the object
     between both pads at the last substep stays closed and lifts (the grasp primitive: the
-    physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the plate's velocity over the episode's speed
-    bound, clipped so the plate stays in the mover area.
+    physics still decides whether the object comes along). Mover `[x, y, θ]` in [-1, 1]: the
+    plate's velocity over the episode's speed bound, clipped so the plate stays in the mover area.
     """
     cfg, lay = st.cfg, st.layout
     dt = cfg.control_dt

@@ -268,6 +268,15 @@ pub enum CurveMetric {
     Train,
 }
 
+impl CurveMetric {
+    fn name(self) -> &'static str {
+        match self {
+            CurveMetric::Test => "test",
+            CurveMetric::Train => "train",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq)]
 pub enum Backend {
     /// MJX on an accelerator, native MuJoCo on a CPU-only machine.
@@ -438,7 +447,7 @@ fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
         let Some((label, dir)) = r.split_once('=') else { bail!("--run {r}: expected LABEL=FOLDER") };
         runs.push(json!([label, dir]));
     }
-    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out, "metric": format!("{:?}", a.metric).to_lowercase()})))?;
+    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out, "metric": a.metric.name()})))?;
     println!("wrote {}", out["out"].as_str().unwrap_or(&a.out));
     Ok(0)
 }
