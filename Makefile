@@ -7,6 +7,9 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.deps-stamp
 export PYO3_PYTHON := $(abspath $(PY))
 export PIP_DISABLE_PIP_VERSION_CHECK := 1
+# pytest-xdist workers: the tests are mostly single-threaded compiles and episodes, so two
+# workers keep both cores of a CI machine busy
+PYTEST_WORKERS ?= 2
 
 .PHONY: demo test ext cargo-test pytest lint bench-env figures wheel clean
 
@@ -32,7 +35,7 @@ cargo-test: $(STAMP)
 	  cargo test --workspace --quiet
 
 pytest: ext
-	$(PY) -m pytest -q --durations=12 tests
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --durations=12 tests
 
 lint: $(STAMP)
 	cargo clippy --workspace --all-targets -- -D warnings

@@ -40,10 +40,14 @@ class EnvConfig:
     # the oracle command velocities directly). "target": [x, y, z, θ] is the gripper's goal
     # relative to the object, as the paper's "3D position and yaw relative to the object" (x, y in
     # the object's yaw frame within ±target_xy, z from target_z[0] to target_z[1] about the object's
-    # top, θ·π/2 about its yaw), reached at the speed limits; "velocity": the velocity command itself.
+    # top, θ·target_yaw about its yaw), reached at the speed limits; "velocity": the velocity command itself.
     robot_action: str = "target"
     target_xy: float = 0.10
     target_z: tuple[float, float] = (-0.10, 0.20)
+    # rad: θ = ±1 turns the jaw this far from the object's x axis. π/2 covers every jaw yaw (the
+    # jaw is symmetric under a half turn) but puts a 90° grasp (the drill's) at the tanh policy's
+    # saturated edge; π puts it at θ = ±0.5.
+    target_yaw: float = 1.5707963267948966
     # mover
     mover_area_low: tuple[float, float] = (0.25, -0.45)
     mover_area_high: tuple[float, float] = (0.55, 0.45)
@@ -87,6 +91,8 @@ class EnvConfig:
             raise ValueError(f"env.robot_action must be 'target' or 'velocity', got {self.robot_action!r}")
         if not self.target_xy > 0 or not self.target_z[0] < self.target_z[1]:
             raise ValueError("env.target_xy must be positive and env.target_z = [low, high] with low < high")
+        if not 0 < self.target_yaw <= 3.2:
+            raise ValueError("env.target_yaw must be in (0, 3.2] rad")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:

@@ -238,7 +238,7 @@ def target_action(st: Statics, g: Game, a: jax.Array) -> jax.Array:
     xy = rot_z(yaw_o)[:2, :2] @ (a[:2] * cfg.target_xy)
     z = top + lo + (a[2] + 1.0) / 2.0 * (hi - lo)
     target = jnp.concatenate([opos[:2] + xy, z[None]])
-    return jnp.concatenate([velocity_towards(st, g, target, yaw_o + a[3] * jnp.pi / 2), a[4:5]])
+    return jnp.concatenate([velocity_towards(st, g, target, yaw_o + a[3] * cfg.target_yaw), a[4:5]])
 
 
 # ----------------------------------------------------------------------------- observations
@@ -262,7 +262,7 @@ def observe(st: Statics, qpos: jax.Array, obj_id: jax.Array) -> tuple[jax.Array,
 
 
 # ----------------------------------------------------------------------------- rewards
-def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, grip: jax.Array, c_any: jax.Array,
+def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_any: jax.Array,
             c_last: jax.Array, plate_top: float) -> dict:
     """OGAR / vanilla robot reward, the mover's reward, and the termination events."""
     tcp, opos = geo["tcp"], geo["opos"]
@@ -270,10 +270,15 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, grip: jax.Array, c_any: ja
     d12 = jnp.sqrt((tcp[0] - opos[0]) ** 2 + (tcp[1] - opos[1]) ** 2 + (tcp[2] - top) ** 2)
     in_box = jnp.all(jnp.abs((tcp - opos) @ geo["R_o"]) <= geo["half"])
     pads = c_last[0] & c_last[1]
-    grasping = pads & (grip < 0.5)
+    closed = closed_for > 0
+    grasping = pads & closed
     success = grasping & (opos[2] - z0 >= cfg.lift_height)
     fell = opos[2] < plate_top - 0.01
-    collided = jnp.any(c_any) & ~grasping
+    # pads alone touching a gripper in its closing window is a grasp under way (one pad meets the
+    # object first), not a collision: penalising it taught OGAR robots never to close on the short
+    # objects. A gripper closed for longer (pushing with its fingers) collides as any link does.
+    closing = closed & (closed_for <= cfg.grasp_settle_steps) & ~jnp.any(c_any[2:])
+    collided = jnp.any(c_any) & ~grasping & ~closing
     p_dis = -cfg.w_dis * d12
     if cfg.reward == "ogar":
         shaped = jnp.where(in_box, cfg.r_box, p_dis) + cfg.p_time
@@ -300,7 +305,7 @@ def advance(st: Statics, g: Game, qpos: jax.Array, qvel: jax.Array, c_any: jax.A
     ok = jnp.all(jnp.isfinite(qpos)) & jnp.all(jnp.isfinite(qvel)) & (jnp.max(jnp.abs(qvel)) < MAX_QVEL)
     qpos, qvel = jnp.where(ok, qpos, g.qpos), jnp.where(ok, qvel, 0.0)
     obs_r, obs_m, geo = observe(st, qpos, g.obj_id)
-    r = rewards(st.cfg, geo, g.obj_z0, g.grip, c_any, c_last, st.layout.plate_top)
+    r = rewards(st.cfg, geo, g.obj_z0, g.closed_for, c_any, c_last, st.layout.plate_top)
     t = g.t + 1
     success = r["success"] & ok
     terminated = success | (r["fell"] & ok)

@@ -27,7 +27,7 @@ TOP = Layout.plate_top
 
 def test_ogar_reward_far_from_object():
     cfg = EnvConfig()
-    r = game.rewards(cfg, _geo([0.4, 0.0, 0.4], [0.4, 0.1, 0.07]), 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    r = game.rewards(cfg, _geo([0.4, 0.0, 0.4], [0.4, 0.1, 0.07]), 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
     # d12 to the top centre (0.4, 0.1, 0.12): sqrt(0.1^2 + 0.28^2)
     d = np.hypot(0.1, 0.28)
     assert float(r["d12"]) == pytest.approx(d, abs=1e-6)
@@ -38,7 +38,7 @@ def test_ogar_reward_far_from_object():
 
 def test_ogar_reward_inside_box_and_close_mover_penalty():
     cfg = EnvConfig()
-    r = game.rewards(cfg, _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07]), 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    r = game.rewards(cfg, _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07]), 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
     assert bool(r["in_box"])
     assert float(r["r1"]) == pytest.approx(cfg.r_box + cfg.p_time, abs=1e-6)
     d = float(np.sqrt(0.01 ** 2 + 0.03 ** 2))
@@ -49,30 +49,47 @@ def test_collision_penalty_and_its_ablation():
     cfg = EnvConfig()
     touch = NO_CONTACT.at[4].set(True)  # the hand touches the object
     geo = _geo([0.4, 0.2, 0.2], [0.4, 0.0, 0.07])
-    r = game.rewards(cfg, geo, 0.07, 1.0, touch, touch, TOP)
+    r = game.rewards(cfg, geo, 0.07, 0, touch, touch, TOP)
     base = -float(r["d12"]) + cfg.p_time
     assert bool(r["collided"])
     assert float(r["r1"]) == pytest.approx(base + cfg.p_coll, abs=1e-6)
-    r = game.rewards(dataclasses.replace(cfg, collision_check=False), geo, 0.07, 1.0, touch, touch, TOP)
+    r = game.rewards(dataclasses.replace(cfg, collision_check=False), geo, 0.07, 0, touch, touch, TOP)
     assert float(r["r1"]) == pytest.approx(base, abs=1e-6)
     # pads touching a closed gripper is a grasp, not a collision
-    r = game.rewards(cfg, geo, 0.07, 0.0, PADS, PADS, TOP)
+    r = game.rewards(cfg, geo, 0.07, 1, PADS, PADS, TOP)
     assert not bool(r["collided"])
+
+
+def test_one_pad_on_a_closing_gripper_is_a_grasp_under_way_not_a_collision():
+    cfg = EnvConfig()
+    geo = _geo([0.4, 0.02, 0.09], [0.4, 0.0, 0.07])
+    one_pad = NO_CONTACT.at[0].set(True)
+    closing = game.rewards(cfg, geo, 0.07, 1, one_pad, one_pad, TOP)
+    assert not bool(closing["collided"])
+    # the same touch with the gripper open is a collision, and so is the hand with it closed
+    assert bool(game.rewards(cfg, geo, 0.07, 0, one_pad, one_pad, TOP)["collided"])
+    hand = one_pad.at[2].set(True)
+    r = game.rewards(cfg, geo, 0.07, 1, hand, one_pad, TOP)
+    assert bool(r["collided"])
+    assert float(r["r1"]) == pytest.approx(float(closing["r1"]) + cfg.p_coll, abs=1e-6)
+    # past the closing window a closed gripper pushing with its pads is ramming
+    late = cfg.grasp_settle_steps + 1
+    assert bool(game.rewards(cfg, geo, 0.07, late, one_pad, one_pad, TOP)["collided"])
 
 
 def test_success_fall_and_vanilla():
     cfg = EnvConfig()
     lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
-    r = game.rewards(cfg, lifted, 0.07, 0.0, PADS, PADS, TOP)
+    r = game.rewards(cfg, lifted, 0.07, 1, PADS, PADS, TOP)
     assert bool(r["success"]) and float(r["r1"]) == pytest.approx(cfg.r_success)
-    r = game.rewards(cfg, lifted, 0.07, 1.0, PADS, PADS, TOP)  # gripper open: not a grasp
+    r = game.rewards(cfg, lifted, 0.07, 0, PADS, PADS, TOP)  # gripper open: not a grasp
     assert not bool(r["success"])
     fallen = _geo([0.4, 0.0, 0.3], [0.7, 0.0, -0.15])
-    r = game.rewards(cfg, fallen, 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    r = game.rewards(cfg, fallen, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
     assert bool(r["fell"]) and float(r["r1"]) == pytest.approx(cfg.p_out)
     van = dataclasses.replace(cfg, reward="vanilla", mover_reward="zero_sum")
     geo = _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07])  # inside the box: vanilla has no R_b
-    r = game.rewards(van, geo, 0.07, 1.0, NO_CONTACT, NO_CONTACT, TOP)
+    r = game.rewards(van, geo, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
     assert float(r["r1"]) == pytest.approx(-float(r["d12"]), abs=1e-6)
     assert float(r["r2"]) == pytest.approx(-float(r["r1"]), abs=1e-6)
 
@@ -240,3 +257,17 @@ def test_a_close_command_commits_to_the_settle_steps(native_env):
     assert grips(native_env) == [1.0, 1.0] + [0.0] * k + [1.0] * (8 - k)
     no_lift = native_env.__class__(dataclasses.replace(native_env.cfg, auto_lift=False), backend="native")
     assert grips(no_lift) == [1.0, 1.0, 0.0] + [1.0] * 7
+
+
+def test_target_yaw_sets_how_far_theta_turns_the_jaw(native_env):
+    env = native_env
+    g = jax.tree.map(lambda x: x[0], env.reset(jax.random.key(4), batch=1).game)
+    yaw_o = game.yaw_of(quat_to_mat(g.qpos[Layout.obj_quat]))
+    g = g.replace(cmd_yaw=yaw_o + np.pi / 2 - 0.01)  # near the 90° jaw, so the yaw rate is not clipped
+    wide = dataclasses.replace(env.statics, cfg=dataclasses.replace(env.cfg, target_yaw=np.pi))
+    a = lambda th: jnp.asarray([0.1, -0.2, 0.3, th, 1.0], jnp.float32)
+    # θ = 0.5 with target_yaw = π aims where θ = 1 does with the default π/2 (a 90° jaw)
+    np.testing.assert_allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(1.0)), atol=1e-5)
+    assert not np.allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(0.5)), atol=1e-3)
+    with pytest.raises(ValueError, match="target_yaw"):
+        EnvConfig.from_dict({"target_yaw": 0.0})

@@ -114,7 +114,8 @@ impl<'py> PyBackend<'py> {
             fell: Vec<bool>,
         }
         let m = crate::trainer::py_map(self.py, policy)?;
-        let args = (learner_json, m, seed, slots.objects.clone(), slots.patterns.clone(), slots.lo.clone(), slots.hi.clone());
+        let args =
+            (learner_json, m, seed, slots.objects.clone(), slots.patterns.clone(), slots.lo.clone(), slots.hi.clone());
         let text: String = self
             .obj
             .call_method1("evaluate_policy", args)

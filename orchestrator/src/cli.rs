@@ -447,7 +447,8 @@ fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
         let Some((label, dir)) = r.split_once('=') else { bail!("--run {r}: expected LABEL=FOLDER") };
         runs.push(json!([label, dir]));
     }
-    let out: Value = bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out, "metric": a.metric.name()})))?;
+    let out: Value =
+        bridge::call(py, "figure_curves", kwargs(json!({"runs": runs, "out": a.out, "metric": a.metric.name()})))?;
     println!("wrote {}", out["out"].as_str().unwrap_or(&a.out));
     Ok(0)
 }
@@ -582,7 +583,12 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
     // the reduced benchmark: both baselines and every shipped policy (policies/<name>/)
     let mut methods = vec!["ukf_cp".to_string(), "dgrma".to_string()];
     let mut shipped: Vec<String> = std::fs::read_dir("policies")
-        .map(|rd| rd.filter_map(|e| e.ok()).filter(|e| e.path().is_dir()).map(|e| e.file_name().to_string_lossy().into()).collect())
+        .map(|rd| {
+            rd.filter_map(|e| e.ok())
+                .filter(|e| e.path().is_dir())
+                .map(|e| e.file_name().to_string_lossy().into())
+                .collect()
+        })
         .unwrap_or_default();
     shipped.sort();
     methods.extend(shipped);

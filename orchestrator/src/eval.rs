@@ -159,7 +159,8 @@ pub struct Outcome {
 pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result<Outcome> {
     let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend}).to_string())?;
     let pats: Vec<usize> = p.patterns.iter().map(|n| b.pattern_id(n)).collect::<Result<_>>()?;
-    let names: Vec<String> = if p.objects.iter().any(|o| o == "all") { b.info.objects.clone() } else { p.objects.clone() };
+    let names: Vec<String> =
+        if p.objects.iter().any(|o| o == "all") { b.info.objects.clone() } else { p.objects.clone() };
     let objs: Vec<usize> = names.iter().map(|n| b.object_id(n)).collect::<Result<_>>()?;
     let cfg = match &p.baselines_config {
         Some(path) => BaselinesConfig::load(path)?,
@@ -235,9 +236,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                     );
                 }
                 rows.extend(unit);
-                if std::env::var("GRASPARL_EVAL_STOP_AFTER").ok().and_then(|v| v.parse::<usize>().ok())
-                    == Some(done)
-                {
+                if std::env::var("GRASPARL_EVAL_STOP_AFTER").ok().and_then(|v| v.parse::<usize>().ok()) == Some(done) {
                     bail!("stopped after {done} units (GRASPARL_EVAL_STOP_AFTER)");
                 }
             }
@@ -245,6 +244,10 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
     }
     Ok(Outcome { rows, max_steps: b.info.max_steps, device: b.info.device.clone(), objects: names })
 }
+
+/// `[env]` keys that change how a robot's action is read: a policy trained with any of them set
+/// would be misread by an evaluation in the default environment.
+const ACTION_KEYS: [&str; 4] = ["robot_action", "target_xy", "target_z", "target_yaw"];
 
 /// A policy file: its parameters and the learner config of its `learner` metadata.
 pub fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)> {
@@ -254,6 +257,18 @@ pub fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)
         .get("learner")
         .cloned()
         .with_context(|| format!("{}: no learner config in the metadata (not a grasparl policy?)", path.display()))?;
+    if let Some(env) = meta.get("env") {
+        let env: serde_json::Map<String, serde_json::Value> = serde_json::from_str(env)
+            .with_context(|| format!("{}: the `env` metadata is not a JSON object", path.display()))?;
+        if let Some(k) = ACTION_KEYS.iter().find(|k| env.contains_key(**k)) {
+            bail!(
+                "{}: trained with env.{k} = {}, and evaluation reads every policy's actions with the default; \
+                 evaluating it would misread its actions",
+                path.display(),
+                env[*k]
+            );
+        }
+    }
     Ok((map, learner))
 }
 
@@ -391,7 +406,10 @@ pub fn eval(py: Python<'_>, p: Protocol, dir: &Path, resume: bool, quiet: bool) 
     let proto_path = dir.join("protocol.json");
     let p = if proto_path.is_file() {
         if !resume {
-            bail!("{} holds an evaluation already: pass --resume to continue it, or choose another --out", dir.display());
+            bail!(
+                "{} holds an evaluation already: pass --resume to continue it, or choose another --out",
+                dir.display()
+            );
         }
         let old: Protocol = load_json(&proto_path)?;
         if !quiet && old != p {
@@ -417,6 +435,26 @@ pub fn eval(py: Python<'_>, p: Protocol, dir: &Path, resume: bool, quiet: bool) 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_policy_trained_with_another_action_reading_is_refused() {
+        use crate::checkpoint::{save_map, Dtype, Tensor, TensorMap};
+        use std::collections::HashMap;
+        let dir = std::env::temp_dir().join(format!("grasparl-policy-{}", std::process::id()));
+        let mut m = TensorMap::new();
+        m.insert("params/w".into(), Tensor::new("w", Dtype::F32, vec![1], 1f32.to_le_bytes().to_vec()).unwrap());
+        let meta = |env: &str| {
+            HashMap::from([("learner".to_string(), "{}".to_string()), ("env".to_string(), env.to_string())])
+        };
+        let ok = dir.join("ok.safetensors");
+        save_map(&ok, &m, &meta(r#"{"reward":"ogar","collision_check":true}"#)).unwrap();
+        assert_eq!(load_policy(&ok).unwrap().1, "{}");
+        let wide = dir.join("wide.safetensors");
+        save_map(&wide, &m, &meta(r#"{"reward":"ogar","target_yaw":3.14}"#)).unwrap();
+        let err = load_policy(&wide).unwrap_err().to_string();
+        assert!(err.contains("wide.safetensors") && err.contains("env.target_yaw = 3.14"), "{err}");
+        std::fs::remove_dir_all(dir).ok();
+    }
 
     fn row(method: &str, pattern: &str, hi: f64, object: &str, success: bool, length: u32) -> Row {
         Row {

@@ -83,13 +83,11 @@ where
                     .draw_series(LineSeries::new(pts.iter().map(|p| (p.0, p.1)), color.stroke_width(2)))
                     .map_err(err)?;
                 if row == 0 && col == 0 {
-                    series.label(m.as_str()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2))
-                    });
+                    series
+                        .label(m.as_str())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], color.stroke_width(2)));
                 }
-                chart
-                    .draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled())))
-                    .map_err(err)?;
+                chart.draw_series(pts.iter().map(|p| Circle::new((p.0, p.1), 3, color.filled()))).map_err(err)?;
             }
             if row == 0 && col == 0 {
                 chart
@@ -113,9 +111,7 @@ pub fn eval_figures(s: &Summary, p: &Protocol, dir: &Path, device: &str, objects
     let (w, h) = (W * p.patterns.len().max(1) as u32, 2 * H + 36);
     let title = format!(
         "SR and AEL against speed ratio ({} seed(s) × {} episodes × {} objects per point, 95 % bands; {device})",
-        p.seeds,
-        p.episodes,
-        objects
+        p.seeds, p.episodes, objects
     );
     let mut svg = String::new();
     {

@@ -45,7 +45,12 @@ impl Frame {
 }
 
 /// A baseline's first episode in slot 0 (object, pattern id, speed interval).
-pub fn baseline_episode<C: Controller>(b: &PyBackend<'_>, mut ctrl: C, slot: (usize, usize, f64, f64), seed: u64) -> Result<(Vec<Frame>, bool)> {
+pub fn baseline_episode<C: Controller>(
+    b: &PyBackend<'_>,
+    mut ctrl: C,
+    slot: (usize, usize, f64, f64),
+    seed: u64,
+) -> Result<(Vec<Frame>, bool)> {
     let (o, p, lo, hi) = slot;
     let mut obs = b.reset(seed, &[o], &[p], &[lo], &[hi])?;
     let mut frames = vec![Frame::new(&obs[0], &b.poses()?[0], None)?];
@@ -64,7 +69,12 @@ pub fn baseline_episode<C: Controller>(b: &PyBackend<'_>, mut ctrl: C, slot: (us
 }
 
 /// An RL policy's first episode (the Python side steps it and returns the trace).
-pub fn policy_episode(b: &PyBackend<'_>, file: &Path, slot: (usize, usize, f64, f64), seed: u64) -> Result<(Vec<Frame>, bool)> {
+pub fn policy_episode(
+    b: &PyBackend<'_>,
+    file: &Path,
+    slot: (usize, usize, f64, f64),
+    seed: u64,
+) -> Result<(Vec<Frame>, bool)> {
     let (map, learner) = crate::eval::load_policy(file)?;
     let (rows, success) = b.policy_trace(&learner, &map, slot, seed)?;
     let mut frames = Vec::with_capacity(rows.len());
@@ -94,9 +104,7 @@ pub fn write_rrd(path: &Path, title: &str, frames: &[Frame]) -> Result<()> {
             plate_path.push([f.plate[0] as f32, f.plate[1] as f32, 0.0]);
             rec.log(
                 "world/gripper",
-                &rerun::Points3D::new([f32s(f.tcp)])
-                    .with_radii([0.01])
-                    .with_labels([format!("jaw {:.3} m", f.jaw)]),
+                &rerun::Points3D::new([f32s(f.tcp)]).with_radii([0.01]).with_labels([format!("jaw {:.3} m", f.jaw)]),
             )?;
             rec.log("world/gripper/path", &rerun::LineStrips3D::new([tcp_path.clone()]))?;
             let q = f.obj_quat;

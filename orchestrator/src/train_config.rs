@@ -276,8 +276,12 @@ impl TrainConfig {
         bad("run", "seeds", (1..=64).contains(&r.seeds), "must be between 1 and 64");
         bad("run", "batch", r.batch >= 1, "must be positive");
         bad("run", "unroll", (1..=1000).contains(&r.unroll), "must be between 1 and 1000");
-        bad("run", "devices", r.devices == 0 || r.batch % r.devices == 0,
-            "must divide the batch (0: all local devices)");
+        bad(
+            "run",
+            "devices",
+            r.devices == 0 || r.batch % r.devices == 0,
+            "must divide the batch (0: all local devices)",
+        );
         bad("run", "checkpoint_minutes", r.checkpoint_minutes > 0.0, "must be positive");
         bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
         bad("schedule", "gamma_start", (0.0..1.0).contains(&s.gamma_start), "must be in [0, 1)");
