@@ -30,9 +30,12 @@ demo: ext
 
 test: ext cargo-test pytest
 
+# --release: the extension's build (pip → maturin, release profile) has already compiled the
+# dependencies (rerun, clarabel, plotters, ...) there, so the tests rebuild only the crates
+# whose features differ instead of a second, debug build of everything
 cargo-test: $(STAMP)
 	LD_LIBRARY_PATH=$$($(PY) -c 'import sysconfig; print(sysconfig.get_config_var("LIBDIR"))') \
-	  cargo test --workspace --quiet
+	  cargo test --workspace --release --quiet
 
 pytest: ext
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --durations=12 tests
