@@ -56,7 +56,8 @@ class Backend:
         self.state: State | None = None
         self._rows = jax.jit(_rows)
         # one compiled evaluation for every unit of a benchmark (same policy shapes, slot count)
-        self._evaluate = jax.jit(lambda r, s, k: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps))
+        self._evaluate = jax.jit(lambda r, s, k, reading: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps, reading),
+                                 static_argnums=3)
         self._templates: dict[str, Any] = {}
         half = jnp.asarray(self.env.statics.half)
         self._poses = jax.jit(lambda g: jnp.concatenate([
@@ -118,19 +119,20 @@ class Backend:
         return np.asarray(self._poses(self.state.game), np.float64).tolist()
 
     def policy_trace(self, learner_json: str, policy: Any, seed: int, obj: int, pattern: int,
-                     ratio_lo: float, ratio_hi: float) -> tuple[list[list[float]], bool]:
+                     ratio_lo: float, ratio_hi: float, env_json: str = "{}") -> tuple[list[list[float]], bool]:
         """One episode of an RL policy, for a recording: per step the baseline observation row
         followed by `poses()`'s row, from the reset `reset(seed, [obj], ...)` gives; and whether
         it succeeded. (The step that ends the episode shows the next episode's reset state, so
         it is not in the trace.)"""
         robot = self._policy(learner_json, policy)
+        reading = self._reading(env_json)
         rows = self.reset(seed, [obj], [pattern], [ratio_lo], [ratio_hi])
         trace = [rows[0] + self.poses()[0]]
         carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1)
         done = jnp.ones(1, bool)
         def act(c, gm, d, k):
             c, out = learner.act(robot, c, gm.obs_robot, d, k, deterministic=True)
-            return c, self.env.robot_action(gm, out["action"])
+            return c, self.env.robot_action(gm, out["action"], reading)
         act = jax.jit(act)
         key = jax.random.fold_in(jax.random.key(seed), 7)
         for k in jax.random.split(key, self.cfg.max_steps):
@@ -142,22 +144,29 @@ class Backend:
             trace.append(np.asarray(self._rows(self.state.game), np.float64)[0].tolist() + self.poses()[0])
         return trace, False
 
+    def _reading(self, env_json: str) -> EnvConfig | None:
+        reading = self.cfg.with_action_reading(json.loads(env_json or "{}"))
+        return None if reading == self.cfg else reading
+
     def evaluate_policy(self, learner_json: str, policy: Any, seed: int, objects_: Sequence[int],
-                        patterns: Sequence[int], ratio_lo: Sequence[float], ratio_hi: Sequence[float]) -> str:
+                        patterns: Sequence[int], ratio_lo: Sequence[float], ratio_hi: Sequence[float],
+                        env_json: str = "{}") -> str:
         """The first episode of each slot with an RL robot policy (deterministic), from the same
         reset as `reset(seed, ...)` gives the baselines, so every method meets the same
-        episodes. Returns JSON lists per slot: success, length, collided, fell."""
+        episodes; its actions read with the action keys of `env_json` (the policy's `env`
+        metadata). Returns JSON lists per slot: success, length, collided, fell."""
         n = len(objects_)
         if not (len(patterns) == len(ratio_lo) == len(ratio_hi) == n) or n == 0:
             raise ValueError("evaluate_policy needs one object, pattern and speed interval per slot")
         robot = self._policy(learner_json, policy)
+        reading = self._reading(env_json)
         cells = self.env.cells(n, obj=list(objects_), pattern=list(patterns), ratio=(ratio_lo, ratio_hi))
         s = self.env.reset(jax.random.key(seed), cells=cells)
         key = jax.random.fold_in(jax.random.key(seed), 7)
         if self.backend == "mjx":
-            r = self._evaluate(robot, s, key)
+            r = self._evaluate(robot, s, key, reading)
         else:
-            r = selfplay.evaluate(self.env, robot, s, key, self.cfg.max_steps)
+            r = selfplay.evaluate(self.env, robot, s, key, self.cfg.max_steps, reading)
         r = jax.device_get(r)
         return json.dumps({k: np.asarray(r[k]).astype(int if k == "length" else bool).tolist()
                            for k in ("success", "length", "collided", "fell")})

@@ -10,6 +10,10 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
+# The [env] keys that say how a learned robot's action is read. A policy file carries its own
+# (its `env` metadata) and is evaluated and recorded with them, whatever the environment's.
+ACTION_KEYS = ("robot_action", "target_xy", "target_z", "target_yaw", "target_yaw_offset")
+
 PATTERNS = ("line", "sine", "circle", "arc", "oval", "random_waypoint", "random_action", "trajectory")
 TRAIN_PATTERNS = ("line", "sine", "circle")
 TEST_PATTERNS = ("arc", "oval", "random_waypoint", "random_action")
@@ -48,6 +52,9 @@ class EnvConfig:
     # jaw is symmetric under a half turn) but puts a 90° grasp (the drill's) at the tanh policy's
     # saturated edge; π puts it at θ = ±0.5.
     target_yaw: float = 1.5707963267948966
+    # rad added to every jaw yaw: π/4 centres θ's range on the 45° between the two grasps of a box
+    # (θ = -0.5 for 0°, +0.5 for 90°), so that neither sits at the saturated edge.
+    target_yaw_offset: float = 0.0
     # mover
     mover_area_low: tuple[float, float] = (0.25, -0.45)
     mover_area_high: tuple[float, float] = (0.55, 0.45)
@@ -82,6 +89,14 @@ class EnvConfig:
         cfg.validate()
         return cfg
 
+    def with_action_reading(self, env_meta: dict[str, Any] | None) -> "EnvConfig":
+        """This config with a policy's action reading: the ACTION_KEYS of its `env` metadata
+        (the rest, rewards and the like, does not change how it acts)."""
+        d = {k: v for k, v in (env_meta or {}).items() if k in ACTION_KEYS}
+        if not d:
+            return self
+        return EnvConfig.from_dict({**{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}, **d})
+
     def validate(self) -> None:
         if self.reward not in ("ogar", "vanilla"):
             raise ValueError(f"env.reward must be 'ogar' or 'vanilla', got {self.reward!r}")
@@ -93,6 +108,8 @@ class EnvConfig:
             raise ValueError("env.target_xy must be positive and env.target_z = [low, high] with low < high")
         if not 0 < self.target_yaw <= 3.2:
             raise ValueError("env.target_yaw must be in (0, 3.2] rad")
+        if not -3.2 <= self.target_yaw_offset <= 3.2:
+            raise ValueError("env.target_yaw_offset must be in [-3.2, 3.2] rad")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:

@@ -136,11 +136,15 @@ class Env:
         am = a_mover if a_mover is not None else jnp.zeros((a_robot.shape[0], 3))
         return jax.vmap(one)(gm, a_robot, am)
 
-    def robot_action(self, gm: game.Game, a_robot: jax.Array) -> jax.Array:
-        """A learned robot's action as the velocity action `step` takes (EnvConfig.robot_action)."""
-        if self.cfg.robot_action == "velocity":
+    def robot_action(self, gm: game.Game, a_robot: jax.Array, reading: EnvConfig | None = None) -> jax.Array:
+        """A learned robot's action as the velocity action `step` takes (EnvConfig.robot_action),
+        read with `reading`'s action keys (a policy's own, see EnvConfig.with_action_reading)
+        or else the environment's."""
+        cfg = reading or self.cfg
+        if cfg.robot_action == "velocity":
             return a_robot
-        return jax.vmap(lambda g, a: game.target_action(self.statics, g, a))(gm, a_robot)
+        st = self.statics if reading is None else self.statics.replace(cfg=cfg)
+        return jax.vmap(lambda g, a: game.target_action(st, g, a))(gm, a_robot)
 
     def _post(self, gm: game.Game, qpos, qvel, c_any, c_last):
         gm = jax.vmap(lambda g, *r: game.advance(self.statics, g, *r))(gm, qpos, qvel, c_any, c_last)

@@ -16,6 +16,7 @@ import numpy as np
 from flax import struct
 
 from . import learner
+from .config import EnvConfig
 from .env import Env, State
 
 
@@ -204,10 +205,11 @@ class NativeRollout:
         return c.replace(env=c.env.replace(phys=phys)), seg_r, seg_m, stats
 
 
-def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array) -> tuple:
+def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array,
+               reading: EnvConfig | None) -> tuple:
     s, rc, done_prev, finished, success, length, coll, fell = c
     rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
-    a = env.robot_action(s.game, ro["action"])
+    a = env.robot_action(s.game, ro["action"], reading)
     s = env._step_mjx(s, a, None, scripted=True) if env.backend.name == "mjx" else env.step(s, a)
     g = s.game
     done = g.terminated | g.truncated
@@ -217,9 +219,11 @@ def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array) ->
             coll | (live & g.collided), fell | (first & g.fell))
 
 
-def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int) -> dict[str, jax.Array]:
+def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int,
+             reading: EnvConfig | None = None) -> dict[str, jax.Array]:
     """The first episode of every slot with the deterministic robot policy against the slots'
-    scripted movers: success, length, collision and fall-off per slot.
+    scripted movers: success, length, collision and fall-off per slot. `reading`: the policy's
+    action reading when it is not the environment's (EnvConfig.with_action_reading).
 
     On MJX the whole evaluation is one `lax.scan` (jit it with `steps` static); on the native
     CPU backend the physics is C code outside JAX, so the steps run as a Python loop of policy
@@ -231,11 +235,11 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
     init = (s, carry0, jnp.ones(B, bool), f, f, jnp.zeros(B, jnp.int32), f, f)
     keys = jax.random.split(key, steps)
     if env.backend.name == "mjx":
-        c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k), ()), init, keys)
+        c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k, reading), ()), init, keys)
     else:
         c = init
         for k in keys:
-            c = _eval_step(env, robot, c, k)
+            c = _eval_step(env, robot, c, k, reading)
             if bool(c[3].all()):
                 break
     _, _, _, finished, success, length, coll, fell = c

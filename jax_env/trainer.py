@@ -31,7 +31,7 @@ import numpy as np
 
 from . import devices, learner, selfplay
 from .commands import device_name
-from .config import EnvConfig, PATTERNS, TRAIN_PATTERNS
+from .config import ACTION_KEYS, EnvConfig, PATTERNS, TRAIN_PATTERNS
 from .env import Env
 from .learner import LearnerConfig, LearnerState
 
@@ -197,7 +197,10 @@ class Trainer:
                            "unroll": self.unroll, "env_steps_per_iteration": self.seeds * self.batch * self.unroll,
                            "obs_robot": self.obs_robot, "obs_mover": self.obs_mover,
                            "robot_parameters": count(self.robot), "mover_parameters": count(self.mover),
-                           "max_steps": self.env_cfg.max_steps, "patterns": list(PATTERNS)})
+                           "max_steps": self.env_cfg.max_steps, "patterns": list(PATTERNS),
+                           # written into every policy file, so that its actions stay read this way
+                           # whatever later defaults become (EnvConfig.with_action_reading)
+                           "action_reading": {k: getattr(self.env_cfg, k) for k in ACTION_KEYS}})
 
     # ------------------------------------------------------------------ phases and iterations
     def start(self, phase: str, reset_seed: int = 0) -> None:

@@ -269,5 +269,24 @@ def test_target_yaw_sets_how_far_theta_turns_the_jaw(native_env):
     # θ = 0.5 with target_yaw = π aims where θ = 1 does with the default π/2 (a 90° jaw)
     np.testing.assert_allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(1.0)), atol=1e-5)
     assert not np.allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(0.5)), atol=1e-3)
+    # an offset of π/4 puts the 90° jaw at θ = 0.5 without widening θ's reach
+    centred = dataclasses.replace(env.statics, cfg=dataclasses.replace(env.cfg, target_yaw_offset=np.pi / 4))
+    np.testing.assert_allclose(game.target_action(centred, g, a(0.5)), game.target_action(env.statics, g, a(1.0)), atol=1e-5)
     with pytest.raises(ValueError, match="target_yaw"):
         EnvConfig.from_dict({"target_yaw": 0.0})
+    with pytest.raises(ValueError, match="target_yaw_offset"):
+        EnvConfig.from_dict({"target_yaw_offset": 4.0})
+
+
+def test_a_policy_is_read_with_its_own_action_keys(native_env):
+    env = native_env
+    cfg = env.cfg
+    assert cfg.with_action_reading({}) is cfg and cfg.with_action_reading({"reward": "vanilla"}) is cfg
+    reading = cfg.with_action_reading({"target_yaw_offset": np.pi / 4, "reward": "vanilla", "substeps": 3})
+    # only the action keys count: rewards and physics stay the evaluation's own
+    assert reading.target_yaw_offset == np.pi / 4 and (reading.reward, reading.substeps) == (cfg.reward, cfg.substeps)
+    gm = env.reset(jax.random.key(5), batch=2).game
+    a = lambda th: jnp.tile(jnp.asarray([0.1, -0.2, 0.3, th, 1.0], jnp.float32), (2, 1))
+    np.testing.assert_allclose(env.robot_action(gm, a(0.5), reading), env.robot_action(gm, a(1.0)), atol=1e-5)
+    with pytest.raises(ValueError, match="target_yaw"):
+        cfg.with_action_reading({"target_yaw": 0.0})

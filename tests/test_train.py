@@ -172,6 +172,10 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     with safe_open(str(cand[-1]), "np") as f:
         meta = f.metadata()
     assert json.loads(meta["learner"])["network"] == "lstm" and int(meta["env_steps"]) > 0
+    # ... and every action key (defaults too), so that it is read the same way after a default changes
+    from jax_env.config import ACTION_KEYS, EnvConfig
+    env_meta = json.loads(meta["env"])
+    assert set(ACTION_KEYS) <= set(env_meta) and EnvConfig().with_action_reading(env_meta) == EnvConfig()
     listing = _run(["pool", "list", str(run)])
     assert listing.returncode == 0 and "3 of 3 members" in listing.stdout and "mover_00019" in listing.stdout
     # a finished run refuses a fresh start in the same folder

@@ -98,11 +98,13 @@ impl<'py> PyBackend<'py> {
     }
 
     /// The first episode of each slot with an RL robot policy, from the same reset as
-    /// `reset(seed, ...)` (so every method meets the same episodes).
+    /// `reset(seed, ...)` (so every method meets the same episodes), its actions read with the
+    /// action keys of `env_json` (the policy's `env` metadata).
     pub fn evaluate_policy(
         &self,
         learner_json: &str,
         policy: &crate::checkpoint::TensorMap,
+        env_json: &str,
         slots: &crate::eval::Slots,
         seed: u64,
     ) -> Result<crate::baseline::Episodes> {
@@ -114,8 +116,16 @@ impl<'py> PyBackend<'py> {
             fell: Vec<bool>,
         }
         let m = crate::trainer::py_map(self.py, policy)?;
-        let args =
-            (learner_json, m, seed, slots.objects.clone(), slots.patterns.clone(), slots.lo.clone(), slots.hi.clone());
+        let args = (
+            learner_json,
+            m,
+            seed,
+            slots.objects.clone(),
+            slots.patterns.clone(),
+            slots.lo.clone(),
+            slots.hi.clone(),
+            env_json,
+        );
         let text: String = self
             .obj
             .call_method1("evaluate_policy", args)
@@ -147,12 +157,13 @@ impl<'py> PyBackend<'py> {
         &self,
         learner_json: &str,
         policy: &crate::checkpoint::TensorMap,
+        env_json: &str,
         slot: (usize, usize, f64, f64),
         seed: u64,
     ) -> Result<(Vec<Vec<f64>>, bool)> {
         let m = crate::trainer::py_map(self.py, policy)?;
         self.obj
-            .call_method1("policy_trace", (learner_json, m, seed, slot.0, slot.1, slot.2, slot.3))
+            .call_method1("policy_trace", (learner_json, m, seed, slot.0, slot.1, slot.2, slot.3, env_json))
             .and_then(|x| x.extract())
             .map_err(|e| py_error(self.py, e, "Backend.policy_trace"))
     }

@@ -204,8 +204,8 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                         let f = files.get(s as usize).with_context(|| {
                             format!("method {}: {} policy file(s) for {} seeds", m.name, files.len(), p.seeds)
                         })?;
-                        let (map, learner) = load_policy(f)?;
-                        b.evaluate_policy(&learner, &map, &slots, seed)?
+                        let (map, learner, env) = load_policy(f)?;
+                        b.evaluate_policy(&learner, &map, &env, &slots, seed)?
                     }
                 };
                 let unit: Vec<Row> = keys
@@ -245,31 +245,25 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
     Ok(Outcome { rows, max_steps: b.info.max_steps, device: b.info.device.clone(), objects: names })
 }
 
-/// `[env]` keys that change how a robot's action is read: a policy trained with any of them set
-/// would be misread by an evaluation in the default environment.
-const ACTION_KEYS: [&str; 4] = ["robot_action", "target_xy", "target_z", "target_yaw"];
-
-/// A policy file: its parameters and the learner config of its `learner` metadata.
-pub fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String)> {
+/// A policy file: its parameters, the learner config of its `learner` metadata and its `env`
+/// metadata (a JSON object, `{}` when absent), whose action keys say how its actions are read:
+/// the backend evaluates each policy with its own (`EnvConfig.with_action_reading`).
+pub fn load_policy(path: &Path) -> Result<(crate::checkpoint::TensorMap, String, String)> {
     let map = load_map(path)?;
     let meta = crate::checkpoint::load_metadata(path)?;
     let learner = meta
         .get("learner")
         .cloned()
         .with_context(|| format!("{}: no learner config in the metadata (not a grasparl policy?)", path.display()))?;
-    if let Some(env) = meta.get("env") {
-        let env: serde_json::Map<String, serde_json::Value> = serde_json::from_str(env)
-            .with_context(|| format!("{}: the `env` metadata is not a JSON object", path.display()))?;
-        if let Some(k) = ACTION_KEYS.iter().find(|k| env.contains_key(**k)) {
-            bail!(
-                "{}: trained with env.{k} = {}, and evaluation reads every policy's actions with the default; \
-                 evaluating it would misread its actions",
-                path.display(),
-                env[*k]
-            );
+    let env = match meta.get("env") {
+        Some(env) => {
+            serde_json::from_str::<serde_json::Map<String, serde_json::Value>>(env)
+                .with_context(|| format!("{}: the `env` metadata is not a JSON object", path.display()))?;
+            env.clone()
         }
-    }
-    Ok((map, learner))
+        None => "{}".to_string(),
+    };
+    Ok((map, learner, env))
 }
 
 /// Wilson score interval of a proportion (95 %).
@@ -437,22 +431,30 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_policy_trained_with_another_action_reading_is_refused() {
+    fn a_policy_carries_its_env_metadata_and_a_broken_one_is_refused() {
         use crate::checkpoint::{save_map, Dtype, Tensor, TensorMap};
         use std::collections::HashMap;
         let dir = std::env::temp_dir().join(format!("grasparl-policy-{}", std::process::id()));
         let mut m = TensorMap::new();
         m.insert("params/w".into(), Tensor::new("w", Dtype::F32, vec![1], 1f32.to_le_bytes().to_vec()).unwrap());
-        let meta = |env: &str| {
-            HashMap::from([("learner".to_string(), "{}".to_string()), ("env".to_string(), env.to_string())])
+        let meta = |env: Option<&str>| {
+            let mut h = HashMap::from([("learner".to_string(), "{}".to_string())]);
+            if let Some(e) = env {
+                h.insert("env".to_string(), e.to_string());
+            }
+            h
         };
-        let ok = dir.join("ok.safetensors");
-        save_map(&ok, &m, &meta(r#"{"reward":"ogar","collision_check":true}"#)).unwrap();
-        assert_eq!(load_policy(&ok).unwrap().1, "{}");
         let wide = dir.join("wide.safetensors");
-        save_map(&wide, &m, &meta(r#"{"reward":"ogar","target_yaw":3.14}"#)).unwrap();
-        let err = load_policy(&wide).unwrap_err().to_string();
-        assert!(err.contains("wide.safetensors") && err.contains("env.target_yaw = 3.14"), "{err}");
+        save_map(&wide, &m, &meta(Some(r#"{"reward":"ogar","target_yaw":3.14}"#))).unwrap();
+        let (_, learner, env) = load_policy(&wide).unwrap();
+        assert_eq!((learner.as_str(), env.as_str()), ("{}", r#"{"reward":"ogar","target_yaw":3.14}"#));
+        let bare = dir.join("bare.safetensors");
+        save_map(&bare, &m, &meta(None)).unwrap();
+        assert_eq!(load_policy(&bare).unwrap().2, "{}");
+        let bad = dir.join("bad.safetensors");
+        save_map(&bad, &m, &meta(Some("[1, 2]"))).unwrap();
+        let err = format!("{:#}", load_policy(&bad).unwrap_err());
+        assert!(err.contains("bad.safetensors") && err.contains("not a JSON object"), "{err}");
         std::fs::remove_dir_all(dir).ok();
     }
 

@@ -75,8 +75,8 @@ pub fn policy_episode(
     slot: (usize, usize, f64, f64),
     seed: u64,
 ) -> Result<(Vec<Frame>, bool)> {
-    let (map, learner) = crate::eval::load_policy(file)?;
-    let (rows, success) = b.policy_trace(&learner, &map, slot, seed)?;
+    let (map, learner, env) = crate::eval::load_policy(file)?;
+    let (rows, success) = b.policy_trace(&learner, &map, &env, slot, seed)?;
     let mut frames = Vec::with_capacity(rows.len());
     for r in &rows {
         let (obs, pose) = r.split_at(baselines::OBS_DIM);

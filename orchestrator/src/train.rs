@@ -509,13 +509,25 @@ impl<'py> Run<'py> {
         Ok(())
     }
 
+    /// A policy's `env` metadata: the run's `[env]` table with every action key filled in.
+    fn policy_env(&self) -> serde_json::Value {
+        let mut env = match json!(self.cfg.env) {
+            serde_json::Value::Object(m) => m,
+            _ => serde_json::Map::new(),
+        };
+        for (k, v) in &self.t.info.action_reading {
+            env.entry(k.clone()).or_insert_with(|| v.clone());
+        }
+        serde_json::Value::Object(env)
+    }
+
     fn policy_meta(&self, i: usize) -> HashMap<String, String> {
         HashMap::from([
             ("agent".to_string(), "robot".to_string()),
             ("seed".to_string(), (self.cfg.run.seed + i as u64).to_string()),
             ("env_steps".to_string(), self.st.env_steps.to_string()),
             ("learner".to_string(), json!(self.cfg.robot).to_string()),
-            ("env".to_string(), json!(self.cfg.env).to_string()),
+            ("env".to_string(), self.policy_env().to_string()),
             (
                 "selection_success_rate".to_string(),
                 format!("{:.4}", self.st.final_success_rate.get(i).copied().unwrap_or(0.0)),

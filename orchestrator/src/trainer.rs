@@ -23,6 +23,10 @@ pub struct TrainerInfo {
     pub mover_parameters: u64,
     pub max_steps: u32,
     pub patterns: Vec<String>,
+    /// The `[env]` action keys in force (every one, defaults included): a policy file records
+    /// them so that it is read the same way after a default changes.
+    #[serde(default)]
+    pub action_reading: serde_json::Map<String, serde_json::Value>,
 }
 
 /// One iteration's metrics: each named value per seed (NaN where it was not finite).
