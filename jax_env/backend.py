@@ -56,8 +56,8 @@ class Backend:
         self.state: State | None = None
         self._rows = jax.jit(_rows)
         # one compiled evaluation for every unit of a benchmark (same policy shapes, slot count)
-        self._evaluate = jax.jit(lambda r, s, k, reading: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps, reading),
-                                 static_argnums=3)
+        self._evaluate = jax.jit(
+            lambda r, s, k, reading: selfplay.evaluate(self.env, r, s, k, self.cfg.max_steps, reading), static_argnums=3)
         self._templates: dict[str, Any] = {}
         half = jnp.asarray(self.env.statics.half)
         self._poses = jax.jit(lambda g: jnp.concatenate([

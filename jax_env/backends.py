@@ -32,7 +32,10 @@ class MjxBackend:
         from mujoco import mjx
 
         self._mjx = mjx
-        self.model = mjx.put_model(model)
+        # this process's own first device: MJX's default is jax.devices()[0], process 0's in a
+        # several-host run
+        dev = jax.local_devices()[0]
+        self.model = mjx.put_model(model, device=dev)
         self.substeps = substeps
         self.fields = {
             "geom_size": jnp.asarray(tables.geom_size, jnp.float32),
@@ -41,7 +44,7 @@ class MjxBackend:
             "body_inertia": jnp.asarray(tables.body_inertia, jnp.float32),
             "body_ipos": jnp.asarray(tables.body_ipos, jnp.float32),
         }
-        self.data0 = mjx.make_data(self.model)
+        self.data0 = mjx.make_data(self.model, device=dev)
 
     def init_one(self, qpos: jax.Array) -> Any:
         return self.data0.replace(qpos=qpos)

@@ -48,13 +48,13 @@ class EnvConfig:
     robot_action: str = "target"
     target_xy: float = 0.10
     target_z: tuple[float, float] = (-0.10, 0.20)
-    # rad: θ = ±1 turns the jaw this far from the object's x axis. π/2 covers every jaw yaw (the
-    # jaw is symmetric under a half turn) but puts a 90° grasp (the drill's) at the tanh policy's
-    # saturated edge; π puts it at θ = ±0.5.
+    # The jaw's yaw from the object's x axis is target_yaw_offset + θ·target_yaw. A range of π/2
+    # covers every jaw yaw (the jaw is symmetric under a half turn); the offset of π/4 centres it
+    # between a box's two grasps (0° at θ = -0.5, 90° at θ = +0.5), so neither sits at the tanh
+    # policy's saturated edge. With no offset the drill's 90° grasp needed θ = ±1 and no run
+    # learnt it (CPU vanilla_rl: drill 0.04, test SR 0.81; with the offset 0.94 and 0.95).
     target_yaw: float = 1.5707963267948966
-    # rad added to every jaw yaw: π/4 centres θ's range on the 45° between the two grasps of a box
-    # (θ = -0.5 for 0°, +0.5 for 90°), so that neither sits at the saturated edge.
-    target_yaw_offset: float = 0.0
+    target_yaw_offset: float = 0.7853981633974483
     # mover
     mover_area_low: tuple[float, float] = (0.25, -0.45)
     mover_area_high: tuple[float, float] = (0.55, 0.45)

@@ -238,7 +238,8 @@ def target_action(st: Statics, g: Game, a: jax.Array) -> jax.Array:
     xy = rot_z(yaw_o)[:2, :2] @ (a[:2] * cfg.target_xy)
     z = top + lo + (a[2] + 1.0) / 2.0 * (hi - lo)
     target = jnp.concatenate([opos[:2] + xy, z[None]])
-    return jnp.concatenate([velocity_towards(st, g, target, yaw_o + cfg.target_yaw_offset + a[3] * cfg.target_yaw), a[4:5]])
+    jaw_yaw = yaw_o + cfg.target_yaw_offset + a[3] * cfg.target_yaw
+    return jnp.concatenate([velocity_towards(st, g, target, jaw_yaw), a[4:5]])
 
 
 # ----------------------------------------------------------------------------- observations

@@ -36,6 +36,7 @@ from .env import Env
 from .learner import LearnerConfig, LearnerState
 
 TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
+                "distributed",
                 "backend"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
@@ -148,11 +149,14 @@ def _compilation_cache() -> None:
 
 class Trainer:
     def __init__(self, config_json: str = "{}"):
-        _compilation_cache()
         cfg: dict[str, Any] = json.loads(config_json or "{}")
         unknown = sorted(set(cfg) - TRAINER_KEYS)
         if unknown:
             raise ValueError(f"unknown trainer setting(s): {', '.join(unknown)}")
+        if int((cfg.get("distributed") or {}).get("processes", 1)) > 1 and cfg.get("backend", "mjx") != "mjx":
+            raise ValueError("a run of several processes needs the mjx backend")
+        devices.init_distributed(cfg.get("distributed"))  # before anything starts the XLA backend
+        _compilation_cache()
         self.env_cfg = EnvConfig.from_dict(cfg.get("env"))
         self.robot_cfg = LearnerConfig.from_dict(cfg.get("robot"))
         self.mover_cfg = LearnerConfig.from_dict(cfg.get("mover"))
@@ -193,6 +197,7 @@ class Trainer:
     def info(self) -> str:
         count = lambda st: int(sum(np.prod(x.shape[1:]) for x in jax.tree.leaves(st.params)))
         return json.dumps({"device": device_name(), "devices": devices.count(self.mesh), "backend": self.backend,
+                           "processes": jax.process_count(), "process_index": jax.process_index(),
                            "seeds": self.seeds, "batch": self.batch,
                            "unroll": self.unroll, "env_steps_per_iteration": self.seeds * self.batch * self.unroll,
                            "obs_robot": self.obs_robot, "obs_mover": self.obs_mover,
@@ -298,8 +303,9 @@ class Trainer:
         if self.backend == "native":
             robot, mover, carry, metrics = self._iterate_native(keys, *args)
         else:
-            robot, mover, carry, metrics = self._iterate(self.robot, mover, self.carry, keys, *args, phase=self.phase)
-        metrics = jax.device_get(metrics)
+            robot, mover, carry, metrics = devices.call(self._iterate, self.robot, mover, self.carry, keys, *args,
+                                                        phase=self.phase)
+        metrics = devices.fetch(metrics)
         seconds = time.perf_counter() - t0
         self.robot, self.carry = robot, carry
         if self.phase == "adversarial":
@@ -322,7 +328,7 @@ class Trainer:
         and observation statistics)."""
         if part not in ("full", "policy"):
             raise ValueError(f"part must be 'full' or 'policy', got {part!r}")
-        flat = jax.device_get(flatten(self._agent(agent)))
+        flat = devices.fetch(flatten(self._agent(agent)))
         prefixes = POLICY_PREFIXES if part == "policy" else None
         return [to_map({k: v[s] for k, v in flat.items()}, prefixes) for s in range(self.seeds)]
 
@@ -351,6 +357,10 @@ class Trainer:
                 return
             self.carry = self.carry.replace(mover=jax.tree.map(lambda x: jnp.broadcast_to(x, (self.seeds,) + x.shape),
                                                                fresh))
+
+    def agree(self, flag: bool) -> bool:
+        """Process 0's value of a clock-made decision (checkpoint due, time up) on every process."""
+        return devices.agree(flag)
 
     def inject_nan(self) -> None:
         """Fault injection for the rollback test: poisons the robot's parameters."""
@@ -382,7 +392,8 @@ class Trainer:
             # the sweep's slots split across the devices like the training batch (when they divide)
             mesh = self.mesh if n % devices.count(self.mesh) == 0 else None
             cells = devices.shard(cells, mesh, n, axis=0)
-            r = jax.device_get(self._evaluate(robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps))
+            r = devices.call(self._evaluate, robot, cells, jax.random.key(seed), steps=self.env_cfg.max_steps)
+            r = devices.fetch(r)
         return json.dumps({k: np.asarray(v).astype(int if k == "length" else bool).tolist() for k, v in r.items()})
 
 

@@ -6,7 +6,13 @@ from __future__ import annotations
 import os
 import tempfile
 
-import jax
+# The tests compile far more than they run: XLA's CPU backend at optimisation level 0 compiles
+# the MJX programs about a third faster (a 61 s test took 40 s). Every number a test compares
+# is computed under the same flag; the CLI subprocesses inherit it.
+if "--xla_backend_optimization_level" not in os.environ.get("XLA_FLAGS", ""):
+    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " --xla_backend_optimization_level=0").strip()
+
+import jax  # noqa: E402
 import pytest
 
 import jax_env  # noqa: F401  (sets the CPU XLA flags before jax initialises)

@@ -1,11 +1,13 @@
-"""Data parallelism (jax_env/devices.py) on 4 fake CPU devices: a training iteration and an
-evaluation with the environments split over 4 devices give the numbers of the same total batch
-on one device, to float tolerance (only the order of the cross-device sums differs)."""
+"""Data parallelism (jax_env/devices.py) on fake CPU devices: a training iteration and an
+evaluation with the environments split over 4 devices of one process, and over 2 processes
+of 2 devices each (jax.distributed, as on several hosts), give the numbers of the same total
+batch on one device, to float tolerance (only the order of the cross-device sums differs)."""
 
 from __future__ import annotations
 
 import json
 import os
+import socket
 import subprocess
 import sys
 import textwrap
@@ -13,39 +15,76 @@ import textwrap
 import numpy as np
 
 SCRIPT = textwrap.dedent("""
-    import json, sys
+    import json, os, sys
     import jax
     from jax_env.trainer import Trainer, from_map
-    assert len(jax.local_devices()) == 4, jax.local_devices()
+    procs = int(os.environ.get("PROCESSES", "1"))
     out = {}
-    for n in (1, 4):
-        cfg = {"batch": 8, "unroll": 4, "seeds": 1, "seed": 3, "devices": n, "env": {"max_steps": 6},
+    for n in ((1, 4) if procs == 1 else (4,)):
+        cfg = {"batch": 8, "unroll": 4, "seeds": 1, "seed": 3, "devices": n if procs == 1 else 0,
+               "env": {"max_steps": 6},
                "robot": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2},
                "mover": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2}}
+        if procs > 1:
+            pid = int(os.environ["PROCESS_ID"])
+            cfg["distributed"] = {"coordinator": os.environ["COORDINATOR"], "processes": procs, "process_id": pid}
         t = Trainer(json.dumps(cfg))
         t.start("adversarial")
         m = [json.loads(t.iterate(0, 0.9, 0.9, 1e-3, 1e-3))]
         shards = len(t.carry.env.game.t.sharding.device_set)
-        params = {k: from_map(mp)[k].tolist() for mp in t.get_state("robot") for k in from_map(mp) if k.startswith("params/")}
+        params = {k: from_map(mp)[k].tolist() for mp in t.get_state("robot") for k in from_map(mp)
+                  if k.startswith("params/")}
         ev = json.loads(t.evaluate(None, [0, 1, 2, 3], [3, 4, 5, 6], [0.1] * 4, [0.3] * 4, seed=5))
-        out[n] = {"metrics": m, "params": params, "eval": ev, "shards": shards, "info": json.loads(t.info())["devices"]}
+        info = json.loads(t.info())
+        # a clock-made decision is process 0's on every process
+        agreed = t.agree(info["process_index"] == 0)
+        out[n] = {"metrics": m, "params": params, "eval": ev, "shards": shards, "info": info["devices"],
+                  "processes": info["processes"], "local": len(jax.local_devices()), "agreed": agreed}
     json.dump(out, sys.stdout)
 """)
 
 
-def test_four_devices_match_one_device_of_the_same_total_batch():
+def _env(devices: int) -> dict[str, str]:
     env = dict(os.environ)
-    env["XLA_FLAGS"] = (env.get("XLA_FLAGS", "") + " --xla_force_host_platform_device_count=4").strip()
+    env["XLA_FLAGS"] = (env.get("XLA_FLAGS", "") + f" --xla_force_host_platform_device_count={devices}").strip()
     env["JAX_PLATFORMS"] = "cpu"
-    r = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=1500)
+    return env
+
+
+def _last_json(stdout: str) -> dict:
+    return json.loads(stdout.strip().splitlines()[-1])
+
+
+def _same(a: dict, b: dict) -> None:
+    for k in ("robot_reward", "mover_reward", "robot_policy_loss", "robot_value_loss", "mover_value_loss"):
+        np.testing.assert_allclose(a["metrics"][0][k], b["metrics"][0][k], rtol=1e-4, atol=1e-5, err_msg=k)
+    assert a["params"].keys() == b["params"].keys()
+    for k in a["params"]:
+        np.testing.assert_allclose(a["params"][k], b["params"][k], rtol=1e-4, atol=1e-5, err_msg=k)
+    assert a["eval"] == b["eval"]
+
+
+def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    # the two processes of 2 devices start first and run beside the one-process script
+    multi = [subprocess.Popen([sys.executable, "-c", SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                              text=True, env={**_env(2), "PROCESSES": "2", "PROCESS_ID": str(i),
+                                              "COORDINATOR": f"127.0.0.1:{port}"})
+             for i in range(2)]
+    r = subprocess.run([sys.executable, "-c", SCRIPT], env=_env(4), capture_output=True, text=True, timeout=1500)
+    outs = [p.communicate(timeout=1500) for p in multi]
     assert r.returncode == 0, r.stderr[-3000:]
-    out = json.loads(r.stdout.strip().splitlines()[-1])
+    for p, (_, err) in zip(multi, outs):
+        assert p.returncode == 0, err[-3000:]
+    out = _last_json(r.stdout)
     one, four = out["1"], out["4"]
     assert (one["shards"], one["info"]) == (1, 1) and (four["shards"], four["info"]) == (4, 4)
-    a, b = one["metrics"][0], four["metrics"][0]
-    for k in ("robot_reward", "mover_reward", "robot_policy_loss", "robot_value_loss", "mover_value_loss"):
-        np.testing.assert_allclose(a[k], b[k], rtol=1e-4, atol=1e-5, err_msg=k)
-    assert one["params"].keys() == four["params"].keys()
-    for k in one["params"]:
-        np.testing.assert_allclose(one["params"][k], four["params"][k], rtol=1e-4, atol=1e-5, err_msg=k)
-    assert one["eval"] == four["eval"]
+    _same(one, four)
+    # every process of the two-process run holds the whole result; process 0's value is agreed
+    parts = [_last_json(o)["4"] for o, _ in outs]
+    for k, part in enumerate(parts):
+        assert (part["shards"], part["info"], part["processes"], part["local"]) == (4, 4, 2, 2)
+        assert part["agreed"] is True, k
+        _same(one, part)

@@ -215,7 +215,8 @@ def test_target_actions_grasp_every_object_and_auto_lift_carries_it(native_env):
     a = np.zeros((n, 5), np.float32)
     a[:, :2] = grasp_pos[:, :2] / cfg.target_xy
     a[:, 2] = 2 * (grasp_pos[:, 2] - half_z - lo) / (hi - lo) - 1
-    a[:, 3] = grasp_yaw / (np.pi / 2)
+    # the jaw is symmetric under a half turn: the grasp's yaw about the offset, within ±90°
+    a[:, 3] = ((grasp_yaw - cfg.target_yaw_offset + np.pi / 2) % np.pi - np.pi / 2) / cfg.target_yaw
 
     def run(env):
         cells = env.cells(n).replace(obj=ids, ratio_lo=jnp.zeros(n), ratio_hi=jnp.zeros(n))
@@ -269,9 +270,10 @@ def test_target_yaw_sets_how_far_theta_turns_the_jaw(native_env):
     # θ = 0.5 with target_yaw = π aims where θ = 1 does with the default π/2 (a 90° jaw)
     np.testing.assert_allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(1.0)), atol=1e-5)
     assert not np.allclose(game.target_action(wide, g, a(0.5)), game.target_action(env.statics, g, a(0.5)), atol=1e-3)
-    # an offset of π/4 puts the 90° jaw at θ = 0.5 without widening θ's reach
-    centred = dataclasses.replace(env.statics, cfg=dataclasses.replace(env.cfg, target_yaw_offset=np.pi / 4))
-    np.testing.assert_allclose(game.target_action(centred, g, a(0.5)), game.target_action(env.statics, g, a(1.0)), atol=1e-5)
+    # the default offset of π/4 puts the 90° jaw at θ = 0.5, where no offset needs θ = 1
+    assert env.cfg.target_yaw_offset == pytest.approx(np.pi / 4)
+    bare = dataclasses.replace(env.statics, cfg=dataclasses.replace(env.cfg, target_yaw_offset=0.0))
+    np.testing.assert_allclose(game.target_action(env.statics, g, a(0.5)), game.target_action(bare, g, a(1.0)), atol=1e-5)
     with pytest.raises(ValueError, match="target_yaw"):
         EnvConfig.from_dict({"target_yaw": 0.0})
     with pytest.raises(ValueError, match="target_yaw_offset"):
@@ -282,11 +284,12 @@ def test_a_policy_is_read_with_its_own_action_keys(native_env):
     env = native_env
     cfg = env.cfg
     assert cfg.with_action_reading({}) is cfg and cfg.with_action_reading({"reward": "vanilla"}) is cfg
-    reading = cfg.with_action_reading({"target_yaw_offset": np.pi / 4, "reward": "vanilla", "substeps": 3})
+    # a policy trained before the offset became the default
+    reading = cfg.with_action_reading({"target_yaw_offset": 0.0, "reward": "vanilla", "substeps": 3})
     # only the action keys count: rewards and physics stay the evaluation's own
-    assert reading.target_yaw_offset == np.pi / 4 and (reading.reward, reading.substeps) == (cfg.reward, cfg.substeps)
+    assert reading.target_yaw_offset == 0.0 and (reading.reward, reading.substeps) == (cfg.reward, cfg.substeps)
     gm = env.reset(jax.random.key(5), batch=2).game
     a = lambda th: jnp.tile(jnp.asarray([0.1, -0.2, 0.3, th, 1.0], jnp.float32), (2, 1))
-    np.testing.assert_allclose(env.robot_action(gm, a(0.5), reading), env.robot_action(gm, a(1.0)), atol=1e-5)
+    np.testing.assert_allclose(env.robot_action(gm, a(1.0), reading), env.robot_action(gm, a(0.5)), atol=1e-5)
     with pytest.raises(ValueError, match="target_yaw"):
         cfg.with_action_reading({"target_yaw": 0.0})

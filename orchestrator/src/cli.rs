@@ -74,6 +74,16 @@ pub struct TrainCliArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Several hosts (jax.distributed): process 0's HOST:PORT, the same on every process.
+    #[arg(long, requires_all = ["processes", "process_id"])]
+    pub coordinator: Option<String>,
+    /// Several hosts: how many processes run this command (one per host).
+    #[arg(long, requires_all = ["coordinator", "process_id"])]
+    pub processes: Option<u32>,
+    /// Several hosts: this process's index, 0 to --processes - 1 (0 keeps the run folder; the
+    /// others keep their copies in its processK/).
+    #[arg(long, requires_all = ["coordinator", "processes"])]
+    pub process_id: Option<u32>,
 }
 
 #[derive(Args, Debug)]
@@ -828,6 +838,9 @@ fn train_cmd(py: Python<'_>, a: &TrainCliArgs) -> Result<i32> {
         population: a.population,
         max_minutes: a.max_minutes,
         quiet: a.quiet,
+        coordinator: a.coordinator.clone(),
+        processes: a.processes,
+        process_id: a.process_id,
     };
     let s = crate::train::train(py, &args)?;
     if a.json {
@@ -890,6 +903,10 @@ mod tests {
             }
             _ => panic!("wrong command"),
         }
+        // the several-host flags come together
+        assert!(Cli::try_parse_from(["grasparl", "train", "--processes", "2"]).is_err());
+        let three = ["grasparl", "train", "--coordinator", "h:1", "--processes", "2", "--process-id", "1"];
+        assert!(Cli::try_parse_from(three).is_ok());
         // --seeds (independent runs) and --population (one shared pool) exclude each other
         assert!(Cli::try_parse_from(["grasparl", "train", "--seeds", "2", "--population", "2"]).is_err());
         assert!(Cli::try_parse_from(["grasparl", "pool", "list", "runs/x"]).is_ok());

@@ -85,6 +85,11 @@ pub struct TrainArgs {
     pub population: Option<u32>,
     pub max_minutes: Option<f64>,
     pub quiet: bool,
+    /// A several-host run (all three or none): process 0's `HOST:PORT`, the process count and
+    /// this process's index.
+    pub coordinator: Option<String>,
+    pub processes: Option<u32>,
+    pub process_id: Option<u32>,
 }
 
 /// Loads and validates a training config (all tables; file and line in every error).
@@ -276,7 +281,7 @@ impl<'py> Run<'py> {
         bar.set_position(self.st.iteration * self.per_iter());
         let inject = std::env::var("GRASPARL_INJECT_NAN_AT").ok().and_then(|v| v.parse::<u64>().ok());
         while self.st.iteration < iters {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
+            if self.t.agree(deadline.is_some_and(|d| Instant::now() >= d))? {
                 self.checkpoint()?;
                 bar.abandon();
                 return Ok(false);
@@ -341,7 +346,7 @@ impl<'py> Run<'py> {
                 self.monitor(phase)?;
             }
             let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
-            if due {
+            if self.t.agree(due)? {
                 self.checkpoint()?;
             }
         }
@@ -562,11 +567,60 @@ fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
 
 /// The Python trainer's settings (JSON) for a config at `batch` environments per seed.
 fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32) -> String {
+    trainer_config_on(cfg, batch, seeds, None)
+}
+
+fn trainer_config_on(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distributed>) -> String {
     let f = &cfg.finetune;
-    json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
+    let mut c = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
         "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
-        "augment": [f.max_delay, f.max_hold, f.max_repeat]})
-    .to_string()
+        "augment": [f.max_delay, f.max_hold, f.max_repeat]});
+    if let Some(d) = dist {
+        c["distributed"] = json!({"coordinator": d.coordinator, "processes": d.processes, "process_id": d.process_id});
+    }
+    c.to_string()
+}
+
+/// One process of a several-host run (`--coordinator`, `--processes`, `--process-id`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Distributed {
+    pub coordinator: String,
+    pub processes: u32,
+    pub process_id: u32,
+}
+
+impl Distributed {
+    /// From the three flags: all or none, a process id below the count.
+    pub fn from_flags(
+        coordinator: Option<&str>,
+        processes: Option<u32>,
+        process_id: Option<u32>,
+    ) -> Result<Option<Self>> {
+        match (coordinator, processes, process_id) {
+            (None, None, None) => Ok(None),
+            (Some(c), Some(n), Some(i)) => {
+                if n < 1 || i >= n {
+                    bail!("--process-id {i} must be below --processes {n}");
+                }
+                if !c.contains(':') {
+                    bail!("--coordinator {c:?} must be HOST:PORT (process 0's host)");
+                }
+                Ok(if n == 1 { None } else { Some(Self { coordinator: c.to_string(), processes: n, process_id: i }) })
+            }
+            _ => bail!("a run of several processes needs all of --coordinator, --processes and --process-id"),
+        }
+    }
+
+    /// Where this process keeps its files: process 0 the run folder itself, each other process
+    /// its own `processK/` inside it (the same files, since every process makes the same
+    /// decisions; with a run folder on a shared filesystem only process 0's are read by people).
+    pub fn dir(&self, out: &Path) -> PathBuf {
+        if self.process_id == 0 {
+            out.to_path_buf()
+        } else {
+            out.join(format!("process{}", self.process_id))
+        }
+    }
 }
 
 /// Summary of a finished (or stopped) run, printed and kept as `summary.json`.
@@ -585,7 +639,11 @@ pub struct TrainSummary {
 }
 
 pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
-    let dir = a.out.clone();
+    let dist = Distributed::from_flags(a.coordinator.as_deref(), a.processes, a.process_id)?;
+    let dir = match &dist {
+        Some(d) => d.dir(&a.out),
+        None => a.out.clone(),
+    };
     let saved = dir.join("config.toml");
     let (mut cfg, text) = if a.resume {
         if !dir.join("state.json").exists() {
@@ -626,7 +684,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         write_atomic(&saved, effective.as_bytes())?;
     }
     let seeds = cfg.run.seeds as usize;
-    let t = PyTrainer::new(py, &trainer_config(&cfg, cfg.run.batch, cfg.run.seeds))?;
+    let t = PyTrainer::new(py, &trainer_config_on(&cfg, cfg.run.batch, cfg.run.seeds, dist.as_ref()))?;
     let n_pools = if cfg.run.population { 1 } else { seeds };
     let st = if a.resume {
         let st: RunState = load_json(&dir.join("state.json"))?;
@@ -651,7 +709,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         }
     };
     let wall_at_start = st.wall_s;
-    let quiet = a.quiet;
+    let quiet = a.quiet || dist.as_ref().is_some_and(|d| d.process_id > 0); // one progress display
     let mut run = Run {
         cfg,
         dir: dir.clone(),
@@ -812,4 +870,28 @@ pub fn bench_train(
         });
     }
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn several_host_flags_come_together_and_give_each_process_its_folder() {
+        assert_eq!(Distributed::from_flags(None, None, None).unwrap(), None);
+        // one process is a plain run
+        assert_eq!(Distributed::from_flags(Some("h:1"), Some(1), Some(0)).unwrap(), None);
+        let d = Distributed::from_flags(Some("h:1234"), Some(2), Some(1)).unwrap().unwrap();
+        assert_eq!(d.dir(Path::new("runs/x")), Path::new("runs/x/process1"));
+        let d0 = Distributed { process_id: 0, ..d.clone() };
+        assert_eq!(d0.dir(Path::new("runs/x")), Path::new("runs/x"));
+        for (c, n, i, msg) in [
+            (Some("h:1"), Some(2), Some(2), "below --processes"),
+            (Some("h"), Some(2), Some(0), "HOST:PORT"),
+            (None, Some(2), Some(0), "all of"),
+        ] {
+            let e = Distributed::from_flags(c, n, i).unwrap_err().to_string();
+            assert!(e.contains(msg), "{e}");
+        }
+    }
 }

@@ -27,6 +27,13 @@ pub struct TrainerInfo {
     /// them so that it is read the same way after a default changes.
     #[serde(default)]
     pub action_reading: serde_json::Map<String, serde_json::Value>,
+    /// Processes of a several-host run (`jax.distributed`; 1 for one host).
+    #[serde(default = "one")]
+    pub processes: u32,
+}
+
+fn one() -> u32 {
+    1
 }
 
 /// One iteration's metrics: each named value per seed (NaN where it was not finite).
@@ -149,6 +156,18 @@ impl<'py> PyTrainer<'py> {
         let m = self.py_maps(maps)?;
         self.obj.call_method1("set_opponents", (m,)).map_err(|e| py_error(self.py, e, "Trainer.set_opponents"))?;
         Ok(())
+    }
+
+    /// Process 0's value of a decision made by the clock, on every process of a several-host
+    /// run (their collectives must match); the flag itself on one host.
+    pub fn agree(&self, flag: bool) -> Result<bool> {
+        if self.info.processes <= 1 {
+            return Ok(flag);
+        }
+        self.obj
+            .call_method1("agree", (flag,))
+            .and_then(|x| x.extract())
+            .map_err(|e| py_error(self.py, e, "Trainer.agree"))
     }
 
     pub fn inject_nan(&self) -> Result<()> {
