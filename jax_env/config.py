@@ -95,7 +95,7 @@ class EnvConfig:
         d = {k: v for k, v in (env_meta or {}).items() if k in ACTION_KEYS}
         if not d:
             return self
-        return EnvConfig.from_dict({**{f.name: getattr(self, f.name) for f in dataclasses.fields(self)}, **d})
+        return EnvConfig.from_dict({**dataclasses.asdict(self), **d})
 
     def validate(self) -> None:
         if self.reward not in ("ogar", "vanilla"):

@@ -110,7 +110,11 @@ def call(f: Any, *args: Any, **static: Any) -> Any:
     barrier before running it: gloo gives up on a peer after 30 s, and compiling the MJX step
     can take one host that much longer than another."""
     if jax.process_count() > 1:
-        key = (id(f), tuple(sorted(static.items())), jax.tree.structure(args))
+        # one program per function, static arguments and argument shapes (an evaluation of
+        # another slot count is another program)
+        leaves, tree = jax.tree.flatten(args)
+        avals = tuple((getattr(x, "shape", ()), str(getattr(x, "dtype", type(x)))) for x in leaves)
+        key = (id(f), tuple(sorted(static.items())), tree, avals)
         if key not in _COMPILED:
             f.lower(*args, **static).compile()  # the call below finds it in the compilation cache
             from jax._src import distributed

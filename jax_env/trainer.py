@@ -36,8 +36,7 @@ from .env import Env
 from .learner import LearnerConfig, LearnerState
 
 TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
-                "distributed",
-                "backend"}
+                "distributed", "backend"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]

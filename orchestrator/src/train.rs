@@ -566,11 +566,8 @@ fn remove_except(dir: &Path, keep: &BTreeSet<String>) -> Result<()> {
 }
 
 /// The Python trainer's settings (JSON) for a config at `batch` environments per seed.
-fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32) -> String {
-    trainer_config_on(cfg, batch, seeds, None)
-}
-
-fn trainer_config_on(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distributed>) -> String {
+/// `dist`: this process of a several-host run.
+fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distributed>) -> String {
     let f = &cfg.finetune;
     let mut c = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
         "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
@@ -684,7 +681,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         write_atomic(&saved, effective.as_bytes())?;
     }
     let seeds = cfg.run.seeds as usize;
-    let t = PyTrainer::new(py, &trainer_config_on(&cfg, cfg.run.batch, cfg.run.seeds, dist.as_ref()))?;
+    let t = PyTrainer::new(py, &trainer_config(&cfg, cfg.run.batch, cfg.run.seeds, dist.as_ref()))?;
     let n_pools = if cfg.run.population { 1 } else { seeds };
     let st = if a.resume {
         let st: RunState = load_json(&dir.join("state.json"))?;
@@ -841,7 +838,7 @@ pub fn bench_train(
     let mut rows = Vec::new();
     for (backend, b) in backends.iter().flat_map(|k| batches.iter().map(move |b| (*k, *b))) {
         cfg.run.backend = backend;
-        let t = PyTrainer::new(py, &trainer_config(&cfg, b, seeds))?;
+        let t = PyTrainer::new(py, &trainer_config(&cfg, b, seeds, None))?;
         t.start(phase, 0)?;
         let lr = cfg.schedule.learning_rate;
         let g = (cfg.schedule.gamma_start, cfg.schedule.mover_gamma);
