@@ -77,7 +77,10 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     again = _eval(part, pol)
     _, err = again.communicate(timeout=300)
     assert again.returncode != 0 and "--resume" in err
-    r = _eval(part, pol, "--resume", "--json")
+    # the resumed run needs only its folder: protocol.json holds the rest (the defaults of the
+    # command line, other methods and --seeds 3, are not consulted)
+    r = subprocess.Popen(GRASPARL + ["eval", "--out", str(part), "--resume", "--json"], cwd=ROOT,
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     out, err = r.communicate(timeout=900)
     assert r.returncode == 0, err
     assert json.loads(out) == summary

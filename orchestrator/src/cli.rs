@@ -464,7 +464,25 @@ fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
 }
 
 fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
-    use crate::eval::{eval, parse_intervals, table, Method as EvalMethod, MethodKind, Protocol};
+    use crate::eval::{eval, table};
+
+    // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
+    // its defaults, e.g. --seeds 3, refuse the run's policies)
+    let saved = a.out.join("protocol.json");
+    let p = if a.resume && saved.is_file() { crate::checkpoint::load_json(&saved)? } else { eval_protocol(a)? };
+    let (summary, wall) = eval(py, p, &a.out, a.resume, a.quiet)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else {
+        print!("{}", table(&summary));
+        println!("{:.1} s; results in {}", wall, a.out.display());
+    }
+    Ok(0)
+}
+
+/// The evaluation protocol of the command line: methods with their policy files, checked.
+fn eval_protocol(a: &EvalArgs) -> Result<crate::eval::Protocol> {
+    use crate::eval::{parse_intervals, Method as EvalMethod, MethodKind, Protocol};
 
     if a.seeds == 0 || a.episodes == 0 {
         bail!("--seeds and --episodes must be positive");
@@ -530,14 +548,7 @@ fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
         cache: a.run.cache.clone(),
         command: std::env::args().collect::<Vec<_>>().join(" "),
     };
-    let (summary, wall) = eval(py, p, &a.out, a.resume, a.quiet)?;
-    if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
-    } else {
-        print!("{}", table(&summary));
-        println!("{:.1} s; results in {}", wall, a.out.display());
-    }
-    Ok(0)
+    Ok(p)
 }
 
 fn record_cmd(py: Python<'_>, a: &RecordArgs) -> Result<i32> {
@@ -590,18 +601,15 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         json: false,
     };
     let code = env_check(py, &check)?;
-    // the reduced benchmark: both baselines and every shipped policy (policies/<name>/)
+    // the reduced benchmark of the paper's comparison: both baselines and the shipped GraspARL and
+    // vanilla-RL policies (policies/<name>/; the ablations' policies there are for `grasparl eval`)
     let mut methods = vec!["ukf_cp".to_string(), "dgrma".to_string()];
-    let mut shipped: Vec<String> = std::fs::read_dir("policies")
-        .map(|rd| {
-            rd.filter_map(|e| e.ok())
-                .filter(|e| e.path().is_dir())
-                .map(|e| e.file_name().to_string_lossy().into())
-                .collect()
-        })
-        .unwrap_or_default();
-    shipped.sort();
-    methods.extend(shipped);
+    methods.extend(
+        ["grasparl", "vanilla_rl"]
+            .into_iter()
+            .filter(|n| std::path::Path::new("policies").join(n).is_dir())
+            .map(String::from),
+    );
     println!("== benchmark (reduced protocol): {} ==", methods.join(", "));
     let out = std::path::Path::new(&a.out).join("eval");
     let ev = EvalArgs {
