@@ -35,3 +35,19 @@ def native_env() -> Env:
 def cfg() -> EnvConfig:
     return EnvConfig()
 
+
+# The few tests that take minutes start first, so that the two xdist workers (which take tests
+# round-robin from the front of the queue) share them out instead of one worker finishing on a
+# long test alone (durations of `make test`, docs/BENCHMARKS.md).
+_SLOW_FIRST = (
+    "test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch",
+    "test_killed_evaluation_resumes_to_the_same_summary",
+    "test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates",
+    "test_backends_agree_on_a_short_rollout",
+    "test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    rank = {name: i for i, name in enumerate(_SLOW_FIRST)}
+    items.sort(key=lambda it: rank.get(it.originalname, len(rank)))
