@@ -52,7 +52,8 @@ def _env(devices: int) -> dict[str, str]:
 
 
 def _last_json(stdout: str) -> dict:
-    return json.loads(stdout.strip().splitlines()[-1])
+    # gloo writes its own lines to stdout, and one can land after the script's JSON line
+    return json.loads([line for line in stdout.splitlines() if line.startswith("{")][-1])
 
 
 def _same(a: dict, b: dict) -> None:
