@@ -107,7 +107,7 @@ def read_curve(run: str | os.PathLike, metric: str = "test", window: int = 8) ->
     return {"env_steps": np.array([e["env_steps"] for e in mon]),
             "success": np.array([np.mean(e["test_success_rate"]) for e in mon]),
             "phase": [e["phase"] for e in mon], "wall_s": mon[-1]["wall_s"],
-            "device": mon[-1].get("device", "?"), "episodes": mon[-1]["episodes"],
+            "device": " + ".join(dict.fromkeys(e.get("device", "?") for e in mon)), "episodes": mon[-1]["episodes"],
             "patterns": list(mon[-1]["by_pattern"]), "speed_ratio": mon[-1]["speed_ratio"]}
 
 
@@ -128,7 +128,7 @@ def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike, metric: s
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(7, 4.2))
+    fig, ax = plt.subplots(figsize=(7, 4.8))
     curves = [(label, read_curve(run, metric)) for label, run in runs]
     for k, (label, c) in enumerate(curves):
         ax.plot(c["env_steps"] / 1e6, c["success"], "-o", ms=3, color=f"C{k}",
@@ -141,11 +141,12 @@ def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike, metric: s
     ax.set_ylabel("success rate")
     ax.set_ylim(-0.02, 1.02)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="upper left")
+    # below the axes: the curves fill the panel from the lower left to the upper right
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), frameon=False)
     if metric == "train":
         ax.set_title("Training episodes (each run's own movers), success rate per 8 iterations", fontsize=9)
     else:
         ax.set_title(f"Test patterns ({', '.join(p.replace('_', ' ') for p in c0['patterns'])}), speed ratio "
-                     f"{c0['speed_ratio'][0]:g}-{c0['speed_ratio'][1]:g}, {c0['episodes']} first episodes "
+                     f"{c0['speed_ratio'][0]:g}-{c0['speed_ratio'][1]:g},\n{c0['episodes']} first episodes "
                      f"over 6 objects", fontsize=9)
     return _save(fig, out)

@@ -130,7 +130,18 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     assert any(e.get("event") == "rollback" and e["at_iteration"] == 1 for e in events)
     assert committed["rollbacks"] == 1
 
-    r = _run(["train", "--out", str(run), "--resume", "--json"], env=env)
+    # resume, stopping where finetuning starts (no opponent drawn yet), then finish; the second
+    # resume repeats the start's config file and flag, which is the same effective config
+    r = _run(["train", "--out", str(run), "--resume", "--stop-after", "selection", "--json"], env=env)
+    assert r.returncode == 0, r.stderr
+    stopped = json.loads(r.stdout)
+    assert not stopped["finished"] and stopped["phase"] == "finetune"
+    assert _state(run)["iteration"] == 0 and _state(run)["opponents"] == [None, None]
+    other = tmp_path / "other.toml"
+    other.write_text(text.replace("finetune_env_steps = 128", "finetune_env_steps = 256"))
+    bad = _run(["train", "--config", str(other), "--out", str(run), "--resume", "--population", "2"], env=env)
+    assert bad.returncode != 0 and "differs" in bad.stderr
+    r = _run(["train", "--config", str(cfg), "--out", str(run), "--resume", "--population", "2", "--json"], env=env)
     assert r.returncode == 0, r.stderr
     summary = json.loads(r.stdout)
     # env steps count per seed: each of the two seeds trained for the configured steps

@@ -68,6 +68,10 @@ pub struct TrainCliArgs {
     /// Stop cleanly (with a checkpoint) after this many minutes; continue with --resume.
     #[arg(long)]
     pub max_minutes: Option<f64>,
+    /// Stop cleanly (with a checkpoint) at the end of this phase, e.g. to inspect the pool
+    /// before finetuning; continue with --resume.
+    #[arg(long, value_enum)]
+    pub stop_after: Option<crate::train::StopAfter>,
     /// No progress bar or log lines (the summary is still printed).
     #[arg(long)]
     pub quiet: bool,
@@ -467,10 +471,9 @@ fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
     use crate::eval::{eval, table};
 
     // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
-    // its defaults, e.g. --seeds 3, refuse the run's policies)
-    let saved = a.out.join("protocol.json");
-    let p = if a.resume && saved.is_file() { crate::checkpoint::load_json(&saved)? } else { eval_protocol(a)? };
-    let (summary, wall) = eval(py, p, &a.out, a.resume, a.quiet)?;
+    // its defaults, e.g. --seeds 3, refuse the run's policies); --resume on an empty --out starts one
+    let p = if a.resume && a.out.join("protocol.json").is_file() { None } else { Some(eval_protocol(a)?) };
+    let (summary, wall) = eval(py, p, &a.out, a.quiet)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -845,6 +848,7 @@ fn train_cmd(py: Python<'_>, a: &TrainCliArgs) -> Result<i32> {
         seeds: a.seeds,
         population: a.population,
         max_minutes: a.max_minutes,
+        stop_after: a.stop_after,
         quiet: a.quiet,
         coordinator: a.coordinator.clone(),
         processes: a.processes,

@@ -391,29 +391,26 @@ pub fn table(s: &Summary) -> String {
     out
 }
 
-/// Sets up (or reopens, with `resume`) the run folder and runs the evaluation to the end:
-/// results.csv, summary.json, figures, report.html.
-pub fn eval(py: Python<'_>, p: Protocol, dir: &Path, resume: bool, quiet: bool) -> Result<(Summary, f64)> {
-    if p.obs != "state" {
-        bail!("--obs {}: only the state mode (ground truth) exists so far; the visual mode is SPEC §7", p.obs);
-    }
+/// Runs an evaluation to the end (results.csv, summary.json, figures, report.html): a new one with
+/// protocol `p` in an empty `dir`, or, with `None`, the interrupted one in `dir`, under the
+/// protocol it saved (`--resume`), so the command line need not repeat it.
+pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, quiet: bool) -> Result<(Summary, f64)> {
     let proto_path = dir.join("protocol.json");
-    let p = if proto_path.is_file() {
-        if !resume {
-            bail!(
-                "{} holds an evaluation already: pass --resume to continue it, or choose another --out",
-                dir.display()
-            );
+    let p = match p {
+        None => load_json::<Protocol>(&proto_path)
+            .with_context(|| format!("resuming the evaluation in {}", dir.display()))?,
+        Some(_) if proto_path.is_file() => bail!(
+            "{} holds an evaluation already: pass --resume to continue it, or choose another --out",
+            dir.display()
+        ),
+        Some(p) => {
+            if p.obs != "state" {
+                bail!("--obs {}: only the state mode (ground truth) exists so far; the visual mode is SPEC §7", p.obs);
+            }
+            std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
+            save_json(&proto_path, &p)?;
+            p
         }
-        let old: Protocol = load_json(&proto_path)?;
-        if !quiet && old != p {
-            eprintln!("resuming with the protocol of {} (command-line settings are ignored)", proto_path.display());
-        }
-        old
-    } else {
-        std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
-        save_json(&proto_path, &p)?;
-        p
     };
     let t0 = Instant::now();
     let out = evaluate(py, &p, dir, quiet)?;

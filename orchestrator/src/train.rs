@@ -77,6 +77,15 @@ pub struct RunState {
     pub final_success_rate: Vec<f64>,
 }
 
+/// The phase end at which `grasparl train --stop-after` stops.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum StopAfter {
+    /// the adversarial (or scripted) training phase
+    Train,
+    /// the selection of the best robot, before finetuning
+    Selection,
+}
+
 pub struct TrainArgs {
     pub config: Option<PathBuf>,
     pub out: PathBuf,
@@ -84,6 +93,7 @@ pub struct TrainArgs {
     pub seeds: Option<u32>,
     pub population: Option<u32>,
     pub max_minutes: Option<f64>,
+    pub stop_after: Option<StopAfter>,
     pub quiet: bool,
     /// A several-host run (all three or none): process 0's `HOST:PORT`, the process count and
     /// this process's index.
@@ -202,7 +212,9 @@ impl<'py> Run<'py> {
                 .collect::<std::result::Result<Vec<_>, _>>()?;
             self.t.set_state(agent, &maps, "full")?;
         }
-        if self.st.phase == Phase::Finetune {
+        // a run stopped at the start of finetuning has drawn no opponents yet: its first
+        // iteration draws them
+        if self.st.phase == Phase::Finetune && self.st.opponents.iter().all(Option::is_some) {
             self.load_opponents()?;
         }
         Ok(())
@@ -642,26 +654,8 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         None => a.out.clone(),
     };
     let saved = dir.join("config.toml");
-    let (mut cfg, text) = if a.resume {
-        if !dir.join("state.json").exists() {
-            bail!("{}: nothing to resume (no state.json)", dir.display());
-        }
-        if let Some(c) = &a.config {
-            let (_, t) = load_config(py, c)?;
-            let old = std::fs::read_to_string(&saved).unwrap_or_default();
-            if t != old {
-                bail!("--resume with a config that differs from {}; omit --config to continue", saved.display());
-            }
-        }
-        load_config(py, &saved)?
-    } else {
-        let c = a.config.as_ref().context("--config is required for a new run")?;
-        if dir.join("state.json").exists() {
-            bail!("{} already holds a run; pass --resume to continue it or choose another --out", dir.display());
-        }
-        load_config(py, c)?
-    };
-    if !a.resume {
+    // --seeds/--population fold into a new run's config; a resume reads the folded config back
+    let fold = |cfg: &mut TrainConfig| {
         if let Some(n) = a.population {
             cfg.run.seeds = n;
             cfg.run.population = true;
@@ -670,7 +664,31 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             cfg.run.seeds = n;
             cfg.run.population = false;
         }
-    }
+    };
+    let (cfg, text) = if a.resume {
+        if !dir.join("state.json").exists() {
+            bail!("{}: nothing to resume (no state.json)", dir.display());
+        }
+        let (old, text) = load_config(py, &saved)?;
+        // the same config file (and flags) as the run's start may be repeated: compared as configs,
+        // since the run folder keeps the effective config without the file's comments and layout
+        if let Some(c) = &a.config {
+            let (mut new, _) = load_config(py, c)?;
+            fold(&mut new);
+            if toml::to_string(&new)? != toml::to_string(&old)? {
+                bail!("--resume with a config that differs from {}; omit --config to continue", saved.display());
+            }
+        }
+        (old, text)
+    } else {
+        let c = a.config.as_ref().context("--config is required for a new run")?;
+        if dir.join("state.json").exists() {
+            bail!("{} already holds a run; pass --resume to continue it or choose another --out", dir.display());
+        }
+        let (mut cfg, text) = load_config(py, c)?;
+        fold(&mut cfg);
+        (cfg, text)
+    };
     let problems = cfg.problems();
     if let Some(p) = problems.first() {
         bail!("{}", describe(&saved, &text, p));
@@ -745,6 +763,9 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                 run.st.phase = Phase::Selection;
                 run.st.iteration = 0;
                 run.checkpoint()?;
+                if a.stop_after == Some(StopAfter::Train) {
+                    break false;
+                }
             }
             Phase::Selection => {
                 run.select()?;
@@ -756,6 +777,9 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                     run.write_policies()?;
                 }
                 run.checkpoint()?;
+                if ft && a.stop_after == Some(StopAfter::Selection) {
+                    break false;
+                }
             }
             Phase::Finetune => {
                 if !run.iterate_phase(Phase::Finetune, deadline)? {
