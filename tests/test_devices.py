@@ -40,7 +40,9 @@ SCRIPT = textwrap.dedent("""
         agreed = t.agree(info["process_index"] == 0)
         out[n] = {"metrics": m, "params": params, "eval": ev, "shards": shards, "info": info["devices"],
                   "processes": info["processes"], "local": len(jax.local_devices()), "agreed": agreed}
-    json.dump(out, sys.stdout)
+    # to a file: gloo writes to the same stdout from C++, even into the middle of a line
+    with open(os.environ["RESULT"], "w") as f:
+        json.dump(out, f)
 """)
 
 
@@ -51,9 +53,6 @@ def _env(devices: int) -> dict[str, str]:
     return env
 
 
-def _last_json(stdout: str) -> dict:
-    # gloo writes its own lines to stdout, and one can land after the script's JSON line
-    return json.loads([line for line in stdout.splitlines() if line.startswith("{")][-1])
 
 
 def _same(a: dict, b: dict) -> None:
@@ -65,26 +64,28 @@ def _same(a: dict, b: dict) -> None:
     assert a["eval"] == b["eval"]
 
 
-def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch():
+def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch(tmp_path):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     # the two processes of 2 devices start first and run beside the one-process script
     multi = [subprocess.Popen([sys.executable, "-c", SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True, env={**_env(2), "PROCESSES": "2", "PROCESS_ID": str(i),
-                                              "COORDINATOR": f"127.0.0.1:{port}"})
+                                              "COORDINATOR": f"127.0.0.1:{port}",
+                                              "RESULT": str(tmp_path / f"process{i}.json")})
              for i in range(2)]
-    r = subprocess.run([sys.executable, "-c", SCRIPT], env=_env(4), capture_output=True, text=True, timeout=1500)
+    r = subprocess.run([sys.executable, "-c", SCRIPT], env={**_env(4), "RESULT": str(tmp_path / "one.json")},
+                       capture_output=True, text=True, timeout=1500)
     outs = [p.communicate(timeout=1500) for p in multi]
     assert r.returncode == 0, r.stderr[-3000:]
     for p, (_, err) in zip(multi, outs):
         assert p.returncode == 0, err[-3000:]
-    out = _last_json(r.stdout)
+    out = json.loads((tmp_path / "one.json").read_text())
     one, four = out["1"], out["4"]
     assert (one["shards"], one["info"]) == (1, 1) and (four["shards"], four["info"]) == (4, 4)
     _same(one, four)
     # every process of the two-process run holds the whole result; process 0's value is agreed
-    parts = [_last_json(o)["4"] for o, _ in outs]
+    parts = [json.loads((tmp_path / f"process{i}.json").read_text())["4"] for i in range(2)]
     for k, part in enumerate(parts):
         assert (part["shards"], part["info"], part["processes"], part["local"]) == (4, 4, 2, 2)
         assert part["agreed"] is True, k
