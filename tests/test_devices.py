@@ -53,8 +53,6 @@ def _env(devices: int) -> dict[str, str]:
     return env
 
 
-
-
 def _same(a: dict, b: dict) -> None:
     for k in ("robot_reward", "mover_reward", "robot_policy_loss", "robot_value_loss", "mover_value_loss"):
         np.testing.assert_allclose(a["metrics"][0][k], b["metrics"][0][k], rtol=1e-4, atol=1e-5, err_msg=k)
@@ -68,24 +66,24 @@ def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
+    one_json, process_json = tmp_path / "one.json", [tmp_path / f"process{i}.json" for i in range(2)]
     # the two processes of 2 devices start first and run beside the one-process script
     multi = [subprocess.Popen([sys.executable, "-c", SCRIPT], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                               text=True, env={**_env(2), "PROCESSES": "2", "PROCESS_ID": str(i),
-                                              "COORDINATOR": f"127.0.0.1:{port}",
-                                              "RESULT": str(tmp_path / f"process{i}.json")})
+                                              "COORDINATOR": f"127.0.0.1:{port}", "RESULT": str(process_json[i])})
              for i in range(2)]
-    r = subprocess.run([sys.executable, "-c", SCRIPT], env={**_env(4), "RESULT": str(tmp_path / "one.json")},
+    r = subprocess.run([sys.executable, "-c", SCRIPT], env={**_env(4), "RESULT": str(one_json)},
                        capture_output=True, text=True, timeout=1500)
     outs = [p.communicate(timeout=1500) for p in multi]
     assert r.returncode == 0, r.stderr[-3000:]
     for p, (_, err) in zip(multi, outs):
         assert p.returncode == 0, err[-3000:]
-    out = json.loads((tmp_path / "one.json").read_text())
+    out = json.loads(one_json.read_text())
     one, four = out["1"], out["4"]
     assert (one["shards"], one["info"]) == (1, 1) and (four["shards"], four["info"]) == (4, 4)
     _same(one, four)
     # every process of the two-process run holds the whole result; process 0's value is agreed
-    parts = [json.loads((tmp_path / f"process{i}.json").read_text())["4"] for i in range(2)]
+    parts = [json.loads(p.read_text())["4"] for p in process_json]
     for k, part in enumerate(parts):
         assert (part["shards"], part["info"], part["processes"], part["local"]) == (4, 4, 2, 2)
         assert part["agreed"] is True, k
