@@ -627,8 +627,8 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         policy: vec![],
         seed: 0,
         run: RunOpts::default(),
-        // a finished demo reprints its results; a killed one continues
-        resume: out.join("protocol.json").is_file(),
+        // a finished demo reprints its results, a killed one continues, a first one starts
+        resume: true,
         out,
         quiet: false,
         json: false,
