@@ -41,7 +41,7 @@ pytest: ext
 	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --durations=12 tests
 
 lint: $(STAMP)
-	cargo clippy --workspace --all-targets -- -D warnings
+	cargo clippy --workspace --all-targets --release -- -D warnings
 
 bench-env: ext
 	$(VENV)/bin/grasparl bench env --batch 16,64,256 --backend native --reference

@@ -43,6 +43,10 @@ class MjxBackend:
             "body_mass": jnp.asarray(tables.body_mass, jnp.float32),
             "body_inertia": jnp.asarray(tables.body_inertia, jnp.float32),
             "body_ipos": jnp.asarray(tables.body_ipos, jnp.float32),
+            "body_invweight0": jnp.asarray(tables.body_invweight0, jnp.float32),
+            "dof_invweight0": jnp.asarray(tables.dof_invweight0, jnp.float32),
+            "body_subtreemass": jnp.asarray(tables.body_subtreemass, jnp.float32),
+            "geom_rbound": jnp.asarray(tables.geom_rbound, jnp.float32),
         }
         self.data0 = mjx.make_data(self.model, device=dev)
 

@@ -128,6 +128,13 @@ class ObjectTables:
     body_mass: np.ndarray     # [K, nbody]
     body_inertia: np.ndarray  # [K, nbody, 3]
     body_ipos: np.ndarray     # [K, nbody, 3]
+    # derived by MuJoCo's compiler from the masses and the geometry; MJX reads them at run time
+    # (the contact rows' regularisation from invweight0, subtree velocities from subtreemass),
+    # so a batched model that swaps only the masses would keep the template object's
+    body_invweight0: np.ndarray  # [K, nbody, 2]
+    dof_invweight0: np.ndarray   # [K, nv]
+    body_subtreemass: np.ndarray  # [K, nbody]
+    geom_rbound: np.ndarray      # [K, ngeom]
     half: np.ndarray          # [K, 3] OBB half extents
     grasp_pos: np.ndarray     # [K, 3]
     grasp_yaw: np.ndarray     # [K]
@@ -175,6 +182,10 @@ def build_tables(models: Sequence) -> ObjectTables:
         body_mass=np.stack([m.body_mass for m in models]),
         body_inertia=np.stack([m.body_inertia for m in models]),
         body_ipos=np.stack([m.body_ipos for m in models]),
+        body_invweight0=np.stack([m.body_invweight0 for m in models]),
+        dof_invweight0=np.stack([m.dof_invweight0 for m in models]),
+        body_subtreemass=np.stack([m.body_subtreemass for m in models]),
+        geom_rbound=np.stack([m.geom_rbound for m in models]),
         half=np.array([o.half for o in OBJECTS]),
         grasp_pos=np.array([o.grasp_pos for o in OBJECTS]),
         grasp_yaw=np.array([o.grasp_yaw for o in OBJECTS]),

@@ -47,3 +47,40 @@ def test_backends_agree_on_a_short_rollout(mjx_env, native_env):
         np.testing.assert_allclose(a[2], b[2], atol=1e-2, err_msg=f"robot reward, step {t}")
         np.testing.assert_allclose(a[3], b[3], atol=1e-2, err_msg=f"mover reward, step {t}")
         np.testing.assert_array_equal(a[4], b[4])
+
+
+# Arrays that differ between the compiled object models but that MJX's step does not read: the
+# native engine's bounding volumes and simple-body flags, lights, and the sparse mass-matrix
+# layout (MJX on a GPU or CPU uses a dense mass matrix at this nv)
+MJX_UNREAD = {"bvh_aabb", "bvh_nodeid", "geom_aabb", "dof_M0", "dof_length", "light_poscom0", "mapM2D",
+              "body_sameframe", "geom_sameframe", "body_simple", "dof_simplenum"}
+SPARSE_ONLY = {"M_rowadr", "M_rownnz"}
+
+
+def test_the_batched_mjx_model_carries_every_per_object_array_mjx_reads(mjx_env):
+    """MJX steps one model whose per-object arrays are swapped in per environment; an array that
+    MuJoCo's compiler derives per object but the swap left out keeps the template object's value
+    (`body_invweight0` did: every object's contacts were regularised as the potted meat can's,
+    and on MJX the Rubik's cube fell off the plate in 0.17 of the episodes, against 0.01 natively)."""
+    import pathlib
+
+    from mujoco.mjx._src import support
+
+    models = mjx_env.object_models
+    m0 = models[0]
+    arrays = [n for n in dir(m0) if not n.startswith("_") and isinstance(getattr(m0, n), np.ndarray)]
+    differ = {n for n in arrays for m in models[1:]
+              if getattr(m, n).shape == getattr(m0, n).shape and not np.allclose(getattr(m, n), getattr(m0, n))}
+    fields = mjx_env.backend.fields
+    missing = differ - set(fields) - MJX_UNREAD - SPARSE_ONLY
+    assert not missing, f"per-object arrays MJX reads but the batched model does not swap: {sorted(missing)}"
+    # the arrays called unread really are unread by this MJX version's step
+    src = pathlib.Path(support.__file__).parent
+    code = "".join(p.read_text() for p in src.glob("*.py")
+                   if not p.name.endswith("_test.py") and p.name not in ("types.py", "io.py"))
+    assert [n for n in MJX_UNREAD if f".{n}" in code] == []
+    assert not support.is_sparse(mjx_env.model)
+    # and the swapped values are each object's compiled ones
+    for k, m in enumerate(models):
+        for name, v in fields.items():
+            np.testing.assert_allclose(np.asarray(v[k]), getattr(m, name), rtol=1e-6, atol=1e-9, err_msg=name)

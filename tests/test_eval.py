@@ -7,6 +7,7 @@ import csv
 import json
 import os
 import pathlib
+import re
 import signal
 import subprocess
 import sys
@@ -62,6 +63,11 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     assert summary["methods"]["untrained"]["ael"] == 300.0
     html = (full / "report.html").read_text()
     assert "sr_ael.svg" in html and "untrained" in html and "--resume" not in html
+    # each unit records where and how fast it ran; the report's throughput table sums them
+    timings = [json.loads(u.read_text()) for u in sorted((full / "units").glob("*.json"))]
+    assert len(timings) == 4 and all(t["episodes"] == 4 and t["seconds"] > 0 and t["device"] for t in timings)
+    for m in ("ukf_cp", "untrained"):
+        assert re.search(rf"<tr><td>{m}</td><td>[^<]+</td><td>2</td><td>8</td>", html), m
 
     # kill -9 once the first unit is on disk, then resume
     part = tmp_path / "part"
@@ -85,6 +91,10 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     assert r.returncode == 0, err
     assert json.loads(out) == summary
     assert (part / "results.csv").read_text() == (full / "results.csv").read_text()
+    # the units finished before the kill keep their timings in the resumed run's report
+    html = (part / "report.html").read_text()
+    for m in ("ukf_cp", "untrained"):
+        assert re.search(rf"<tr><td>{m}</td><td>[^<]+</td><td>2</td><td>8</td>", html), m
 
 
 def test_eval_rejects_bad_arguments(tmp_path):

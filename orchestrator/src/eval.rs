@@ -131,6 +131,18 @@ fn unit_file(dir: &Path, method: &str, seed: u32, pattern: &str) -> PathBuf {
     dir.join("units").join(format!("{method}.seed{seed}.{pattern}.csv"))
 }
 
+/// Where and how fast a unit ran (`units/NAME.json` beside its CSV): a resumed evaluation can
+/// span several machines, so the report takes devices and throughput from the units, not from
+/// the last invocation.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct UnitTiming {
+    pub method: String,
+    pub device: String,
+    pub episodes: usize,
+    /// Wall time of the unit's episodes (the first unit of a process includes compilation).
+    pub seconds: f64,
+}
+
 pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
     let mut w = csv::Writer::from_writer(Vec::new());
     for r in rows {
@@ -151,8 +163,56 @@ pub fn read_csv(path: &Path) -> Result<Vec<Row>> {
 pub struct Outcome {
     pub rows: Vec<Row>,
     pub max_steps: u32,
-    pub device: String,
+    /// One per unit that recorded its timing, in protocol order.
+    pub timings: Vec<UnitTiming>,
     pub objects: Vec<String>,
+}
+
+/// Throughput of one method on one device, over the units that recorded timings.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Throughput {
+    pub method: String,
+    pub device: String,
+    pub units: usize,
+    pub episodes: usize,
+    pub seconds: f64,
+}
+
+/// Groups unit timings by method and device (first-seen order).
+pub fn throughput(timings: &[UnitTiming]) -> Vec<Throughput> {
+    let mut out: Vec<Throughput> = Vec::new();
+    for t in timings {
+        match out.iter_mut().find(|o| o.method == t.method && o.device == t.device) {
+            Some(o) => {
+                o.units += 1;
+                o.episodes += t.episodes;
+                o.seconds += t.seconds;
+            }
+            None => out.push(Throughput {
+                method: t.method.clone(),
+                device: t.device.clone(),
+                units: 1,
+                episodes: t.episodes,
+                seconds: t.seconds,
+            }),
+        }
+    }
+    out
+}
+
+/// The devices the units ran on, for titles: `A`, `A + B`, or "device not recorded".
+pub fn devices(timings: &[UnitTiming]) -> String {
+    let mut names: Vec<&str> = Vec::new();
+    for t in timings {
+        if !names.contains(&t.device.as_str()) {
+            names.push(&t.device);
+        }
+    }
+    if names.is_empty() {
+        "device not recorded".into()
+    } else {
+        names.join(" + ")
+    }
 }
 
 /// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
@@ -168,6 +228,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
     };
     let mut plan = None;
     let mut rows = Vec::new();
+    let mut timings = Vec::new();
     let total = p.methods.len() * p.seeds as usize * p.patterns.len();
     let mut done = 0;
     for m in &p.methods {
@@ -177,6 +238,11 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                 done += 1;
                 if file.is_file() {
                     rows.extend(read_csv(&file)?);
+                    // units written before timings were recorded have none
+                    let tf = file.with_extension("json");
+                    if tf.is_file() {
+                        timings.push(load_json::<UnitTiming>(&tf)?);
+                    }
                     continue;
                 }
                 let mut slots = Slots::default();
@@ -225,6 +291,14 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                         fell: ep.fell[i],
                     })
                     .collect();
+                // the timing first: the CSV marks the unit done, so a finished unit always has both
+                let timing = UnitTiming {
+                    method: m.name.clone(),
+                    device: b.info.device.clone(),
+                    episodes: unit.len(),
+                    seconds: t0.elapsed().as_secs_f64(),
+                };
+                save_json(&file.with_extension("json"), &timing)?;
                 write_csv(&file, &unit)?;
                 if !quiet {
                     let sr = unit.iter().filter(|r| r.success).count() as f64 / unit.len().max(1) as f64;
@@ -235,6 +309,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                         t0.elapsed().as_secs_f64()
                     );
                 }
+                timings.push(timing);
                 rows.extend(unit);
                 if std::env::var("GRASPARL_EVAL_STOP_AFTER").ok().and_then(|v| v.parse::<usize>().ok()) == Some(done) {
                     bail!("stopped after {done} units (GRASPARL_EVAL_STOP_AFTER)");
@@ -242,7 +317,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
             }
         }
     }
-    Ok(Outcome { rows, max_steps: b.info.max_steps, device: b.info.device.clone(), objects: names })
+    Ok(Outcome { rows, max_steps: b.info.max_steps, timings, objects: names })
 }
 
 /// A policy file: its parameters, the learner config of its `learner` metadata and its `env`
@@ -418,8 +493,8 @@ pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, quiet: bool) -> Res
     write_csv(&dir.join("results.csv"), &out.rows)?;
     let summary = summarize(&out.rows, out.max_steps);
     save_json(&dir.join("summary.json"), &summary)?;
-    crate::figures::eval_figures(&summary, &p, dir, &out.device, out.objects.len())?;
-    crate::figures::report(&summary, &p, dir, &out.device, wall)?;
+    crate::figures::eval_figures(&summary, &p, dir, &devices(&out.timings), out.objects.len())?;
+    crate::figures::report(&summary, &p, dir, &out.timings, wall)?;
     Ok((summary, wall))
 }
 
@@ -469,6 +544,24 @@ mod tests {
             collided: !success,
             fell: false,
         }
+    }
+
+    #[test]
+    fn throughput_groups_unit_timings_by_method_and_device() {
+        let t = |m: &str, d: &str, e: usize, s: f64| UnitTiming {
+            method: m.into(),
+            device: d.into(),
+            episodes: e,
+            seconds: s,
+        };
+        let ts = [t("a", "H100", 100, 2.0), t("b", "H100", 50, 1.0), t("a", "H100", 100, 3.0), t("a", "H200", 10, 1.0)];
+        let g = throughput(&ts);
+        assert_eq!(g.len(), 3);
+        assert_eq!((g[0].method.as_str(), g[0].device.as_str(), g[0].units, g[0].episodes), ("a", "H100", 2, 200));
+        assert!((g[0].seconds - 5.0).abs() < 1e-12);
+        assert_eq!((g[2].device.as_str(), g[2].episodes), ("H200", 10));
+        assert_eq!(devices(&ts), "H100 + H200");
+        assert_eq!(devices(&[]), "device not recorded");
     }
 
     #[test]

@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::checkpoint::write_atomic;
-use crate::eval::{Protocol, Summary};
+use crate::eval::{Protocol, Summary, UnitTiming};
 
 /// DejaVu Sans (matplotlib's default font; licence in `orchestrator/assets/LICENSE_DEJAVU`), so
 /// PNG text renders the same on every machine without system fonts.
@@ -134,8 +134,9 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-/// `report.html`: the tables, the figure, the exact command and protocol, device and wall time.
-pub fn report(s: &Summary, p: &Protocol, dir: &Path, device: &str, wall_s: f64) -> Result<()> {
+/// `report.html`: the tables, the figure, the exact command and protocol, devices, wall time and
+/// the episodes/s of each method on each device (from the units' own timings).
+pub fn report(s: &Summary, p: &Protocol, dir: &Path, timings: &[UnitTiming], wall_s: f64) -> Result<()> {
     let mut h = String::new();
     let _ = write!(
         h,
@@ -144,10 +145,10 @@ pub fn report(s: &Summary, p: &Protocol, dir: &Path, device: &str, wall_s: f64) 
          td,th{{border:1px solid #ccc;padding:3px 8px;text-align:right}}th{{background:#eee}}\
          td:first-child,th:first-child{{text-align:left}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}\
          </style></head><body><h1>GraspARL evaluation</h1>\
-         <p>Device: <b>{}</b> ({} backend); wall time {:.1} s; {} episodes of at most {} steps.</p>\
+         <p>Device: <b>{}</b> ({} backend); wall time of the last invocation {:.1} s; {} episodes of at most {} steps.</p>\
          <pre>{}</pre><h2>Overall</h2><table><tr><th>method</th><th>episodes</th><th>SR</th><th>SR 95 % CI</th>\
          <th>AEL</th><th>AEL 95 % CI</th><th>collisions</th><th>fell off</th></tr>",
-        esc(device),
+        esc(&crate::eval::devices(timings)),
         esc(&p.backend),
         wall_s,
         s.methods.values().map(|m| m.episodes).sum::<usize>(),
@@ -171,7 +172,22 @@ pub fn report(s: &Summary, p: &Protocol, dir: &Path, device: &str, wall_s: f64) 
             st.fall_rate
         );
     }
-    h += "</table><h2>SR and AEL against speed ratio</h2><img src=\"sr_ael.svg\" style=\"max-width:100%\">";
+    h += "</table><h2>Throughput</h2><table><tr><th>method</th><th>device</th><th>units</th><th>episodes</th>\
+          <th>seconds</th><th>episodes/s</th></tr>";
+    for t in crate::eval::throughput(timings) {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1}</td><td>{:.1}</td></tr>",
+            esc(&t.method),
+            esc(&t.device),
+            t.units,
+            t.episodes,
+            t.seconds,
+            t.episodes as f64 / t.seconds.max(1e-9)
+        );
+    }
+    h += "</table><p>Seconds are the units' own wall times; a process's first unit includes compilation.</p>\
+          <h2>SR and AEL against speed ratio</h2><img src=\"sr_ael.svg\" style=\"max-width:100%\">";
     for pat in &p.patterns {
         let _ = write!(h, "<h3>{}</h3><table><tr><th>method</th>", esc(pat));
         for iv in &p.intervals {
