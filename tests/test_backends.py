@@ -67,9 +67,9 @@ def test_the_batched_mjx_model_carries_every_per_object_array_mjx_reads(mjx_env)
     from mujoco.mjx._src import support
 
     models = mjx_env.object_models
-    m0 = models[0]
+    m0 = mjx_env.model  # the template MJX was given (put_model)
     arrays = [n for n in dir(m0) if not n.startswith("_") and isinstance(getattr(m0, n), np.ndarray)]
-    differ = {n for n in arrays for m in models[1:]
+    differ = {n for n in arrays for m in models
               if getattr(m, n).shape == getattr(m0, n).shape and not np.allclose(getattr(m, n), getattr(m0, n))}
     fields = mjx_env.backend.fields
     missing = differ - set(fields) - MJX_UNREAD - SPARSE_ONLY
