@@ -24,6 +24,11 @@ class EnvConfig:
     # timing
     control_dt: float = 0.05          # s per control step
     substeps: int = 10                # physics steps per control step (timestep 0.005 s)
+    # constraint solver (Newton) of every backend. MJX needs more than native MuJoCo for the same
+    # contacts: at 3 / 5 a cube on the moving plate fell off in 14 of 192 episodes on MJX against
+    # 1 natively; at 6 / 8 in 3 (README, "Results" under Evaluation)
+    solver_iterations: int = 6
+    ls_iterations: int = 8
     max_steps: int = 300              # episode limit
     # robot
     robot_speed: float = 0.15         # m/s, end-effector translation limit
@@ -116,6 +121,8 @@ class EnvConfig:
             raise ValueError("env.speed_ratio_low/high must satisfy 0 <= low < high <= 1")
         if self.substeps < 1 or self.max_steps < 1 or self.control_dt <= 0:
             raise ValueError("env.substeps, env.max_steps and env.control_dt must be positive")
+        if not (1 <= self.solver_iterations <= 100 and 1 <= self.ls_iterations <= 100):
+            raise ValueError("env.solver_iterations and env.ls_iterations must be in [1, 100]")
         for lo, hi, name in ((self.robot_area_low, self.robot_area_high, "robot_area"),
                              (self.mover_area_low, self.mover_area_high, "mover_area")):
             if any(a >= b for a, b in zip(lo, hi)):

@@ -54,9 +54,12 @@ class Env:
         self.chain = scene.chain(self.model)
         self.object_models = objects.compile_object_models(scene.SCENE_XML)
         self.tables = objects.build_tables(self.object_models)
-        # the physics timestep follows the config (control_dt / substeps), not the MJCF's default
+        # the physics timestep and solver follow the config (control_dt / substeps, solver and
+        # line-search iterations), not the MJCF's defaults
         for m in [self.model, *self.object_models]:
             m.opt.timestep = self.cfg.physics_dt
+            m.opt.iterations = self.cfg.solver_iterations
+            m.opt.ls_iterations = self.cfg.ls_iterations
         self.object_ids = jnp.asarray(objects.object_ids(objects_), jnp.int32)
         unknown = [p for p in patterns if p not in PATTERNS]
         if unknown:

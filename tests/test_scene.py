@@ -120,6 +120,10 @@ def test_the_physics_timestep_follows_the_config():
     0.005 s is only the default's value)."""
     from jax_env.config import EnvConfig
     from jax_env.env import Env
-    env = Env(EnvConfig(control_dt=0.05, substeps=5), backend="native")
-    assert [m.opt.timestep for m in [env.model, *env.object_models]] == [0.01] * (1 + len(objects.OBJECTS))
+    env = Env(EnvConfig(control_dt=0.05, substeps=5, solver_iterations=4, ls_iterations=7), backend="native")
+    models = [env.model, *env.object_models]
+    assert [m.opt.timestep for m in models] == [0.01] * (1 + len(objects.OBJECTS))
     assert env.backend.models[0].opt.timestep == 0.01
+    assert {(m.opt.iterations, m.opt.ls_iterations) for m in models} == {(4, 7)}
+    with pytest.raises(ValueError, match="solver_iterations"):
+        EnvConfig.from_dict({"solver_iterations": 0})

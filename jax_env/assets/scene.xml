@@ -11,7 +11,7 @@
 -->
 <mujoco model="grasparl_panda_plate">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.005" iterations="3" ls_iterations="5" integrator="implicitfast" cone="pyramidal">
+  <option timestep="0.005" iterations="6" ls_iterations="8" integrator="implicitfast" cone="pyramidal">
     <flag eulerdamp="disable"/>
   </option>
 
