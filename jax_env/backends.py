@@ -37,17 +37,7 @@ class MjxBackend:
         dev = jax.local_devices()[0]
         self.model = mjx.put_model(model, device=dev)
         self.substeps = substeps
-        self.fields = {
-            "geom_size": jnp.asarray(tables.geom_size, jnp.float32),
-            "geom_pos": jnp.asarray(tables.geom_pos, jnp.float32),
-            "body_mass": jnp.asarray(tables.body_mass, jnp.float32),
-            "body_inertia": jnp.asarray(tables.body_inertia, jnp.float32),
-            "body_ipos": jnp.asarray(tables.body_ipos, jnp.float32),
-            "body_invweight0": jnp.asarray(tables.body_invweight0, jnp.float32),
-            "dof_invweight0": jnp.asarray(tables.dof_invweight0, jnp.float32),
-            "body_subtreemass": jnp.asarray(tables.body_subtreemass, jnp.float32),
-            "geom_rbound": jnp.asarray(tables.geom_rbound, jnp.float32),
-        }
+        self.fields = {k: jnp.asarray(v, jnp.float32) for k, v in tables.model.items()}
         self.data0 = mjx.make_data(self.model, device=dev)
 
     def init_one(self, qpos: jax.Array) -> Any:

@@ -120,21 +120,22 @@ def object_ids(names: Sequence[str] | str) -> list[int]:
     return out
 
 
+# The MjModel arrays that differ between objects and that MJX reads when stepping, swapped in per
+# environment (MJX model batching). Besides the slots' geometry and the masses, the compiler
+# derives some from them: the contact rows' regularisation (invweight0), subtree velocities
+# (subtreemass), bounding radii. An array left out keeps the template object's value
+# (`tests/test_backends.py` checks the list against what MJX reads).
+MODEL_ARRAYS: tuple[str, ...] = (
+    "geom_size", "geom_pos", "geom_rbound", "body_mass", "body_inertia", "body_ipos",
+    "body_invweight0", "dof_invweight0", "body_subtreemass",
+)
+
+
 @dataclasses.dataclass(frozen=True)
 class ObjectTables:
     """Per-object arrays, stacked over the six objects (leading axis = object id)."""
-    geom_size: np.ndarray     # [K, ngeom, 3] full geom_size arrays of the scene
-    geom_pos: np.ndarray      # [K, ngeom, 3]
-    body_mass: np.ndarray     # [K, nbody]
-    body_inertia: np.ndarray  # [K, nbody, 3]
-    body_ipos: np.ndarray     # [K, nbody, 3]
-    # derived by MuJoCo's compiler from the masses and the geometry; MJX reads them at run time
-    # (the contact rows' regularisation from invweight0, subtree velocities from subtreemass),
-    # so a batched model that swaps only the masses would keep the template object's
-    body_invweight0: np.ndarray  # [K, nbody, 2]
-    dof_invweight0: np.ndarray   # [K, nv]
-    body_subtreemass: np.ndarray  # [K, nbody]
-    geom_rbound: np.ndarray      # [K, ngeom]
+    # MODEL_ARRAYS of each compiled object model, stacked: name -> [K, ...] (MjModel's shape)
+    model: dict[str, np.ndarray]
     half: np.ndarray          # [K, 3] OBB half extents
     grasp_pos: np.ndarray     # [K, 3]
     grasp_yaw: np.ndarray     # [K]
@@ -177,15 +178,7 @@ def compile_object_models(xml_path) -> list:
 def build_tables(models: Sequence) -> ObjectTables:
     """Stacks the per-object model arrays that differ between objects (for MJX model batching)."""
     return ObjectTables(
-        geom_size=np.stack([m.geom_size for m in models]),
-        geom_pos=np.stack([m.geom_pos for m in models]),
-        body_mass=np.stack([m.body_mass for m in models]),
-        body_inertia=np.stack([m.body_inertia for m in models]),
-        body_ipos=np.stack([m.body_ipos for m in models]),
-        body_invweight0=np.stack([m.body_invweight0 for m in models]),
-        dof_invweight0=np.stack([m.dof_invweight0 for m in models]),
-        body_subtreemass=np.stack([m.body_subtreemass for m in models]),
-        geom_rbound=np.stack([m.geom_rbound for m in models]),
+        model={name: np.stack([getattr(m, name) for m in models]) for name in MODEL_ARRAYS},
         half=np.array([o.half for o in OBJECTS]),
         grasp_pos=np.array([o.grasp_pos for o in OBJECTS]),
         grasp_yaw=np.array([o.grasp_yaw for o in OBJECTS]),
