@@ -306,7 +306,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                         "[{done}/{total}] {} seed {s} {pat}: {} episodes, SR {sr:.2}, {:.1} s",
                         m.name,
                         unit.len(),
-                        t0.elapsed().as_secs_f64()
+                        timing.seconds
                     );
                 }
                 timings.push(timing);
