@@ -91,10 +91,13 @@ def _reference_native(env: Env, batch: int, steps: int) -> float:
     return batch * nstep / dt
 
 
-def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, reference: bool = False) -> str:
-    """Full environment control steps/s with scripted movers and uniform random robot actions."""
+def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, reference: bool = False,
+              solver: list[int] | None = None) -> str:
+    """Full environment control steps/s with scripted movers and uniform random robot actions;
+    `solver` = [iterations, ls_iterations] overrides the config's (to compare settings in one run)."""
     backend = resolve_backend(backend)
-    env = Env(EnvConfig(), backend=backend)
+    cfg = EnvConfig() if solver is None else EnvConfig(solver_iterations=solver[0], ls_iterations=solver[1])
+    env = Env(cfg, backend=backend)
     key = jax.random.key(0)
     s = env.reset(key, batch=batch)
     t0 = time.perf_counter()
@@ -123,7 +126,8 @@ def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, refere
     ctrl_sps = batch * steps / seconds
     out = {"backend": backend, "device": device_name(), "batch": batch, "steps": steps,
            "substeps": env.cfg.substeps, "seconds": seconds, "control_steps_per_s": ctrl_sps,
-           "physics_steps_per_s": ctrl_sps * env.cfg.substeps, "compile_s": compile_s}
+           "physics_steps_per_s": ctrl_sps * env.cfg.substeps, "compile_s": compile_s,
+           "solver": [env.cfg.solver_iterations, env.cfg.ls_iterations]}
     if reference:
         ref = _reference_native(env, batch, min(steps, 100))
         out["reference_physics_steps_per_s"] = ref

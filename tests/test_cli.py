@@ -24,6 +24,11 @@ def test_bench_env_prints_figures_as_json():
     for r in rows:
         assert r["control_steps_per_s"] > 0 and r["physics_steps_per_s"] == pytest.approx(10 * r["control_steps_per_s"])
         assert 0 < r["ratio_to_reference"] < 5
+        assert r["solver"] == [6, 8]  # the config defaults
+    # --solver times another setting of the same model
+    p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--solver", "3,5", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)[0]["solver"] == [3, 5]
 
 
 def test_env_check_reports_each_object():
@@ -39,6 +44,8 @@ def test_env_check_reports_each_object():
     (("env-check", "--speed-ratio", "2"), "--speed-ratio must lie in [0, 1]"),
     (("env-check", "--patterns", "zigzag"), "unknown pattern(s) ['zigzag']"),
     (("bench", "env", "--batch", "0"), "positive batch sizes"),
+    (("bench", "env", "--solver", "0,5"), "--solver ITER,LS: two numbers, each in [1, 100]"),
+    (("bench", "env", "--solver", "6"), "--solver ITER,LS: two numbers, each in [1, 100]"),
 ])
 def test_bad_input_gives_a_clear_error(args, message):
     p = run(*args)

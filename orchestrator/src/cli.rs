@@ -342,6 +342,10 @@ pub struct BenchEnvArgs {
     /// Also time native MuJoCo (`mujoco.rollout`) stepping the same model, and report the ratio.
     #[arg(long)]
     pub reference: bool,
+    /// Solver iterations and line-search iterations (`ITER,LS`, e.g. `3,5`; default: env.solver_iterations and
+    /// env.ls_iterations of the config defaults), to time another setting in the same run.
+    #[arg(long, value_delimiter = ',', value_name = "ITER,LS")]
+    pub solver: Option<Vec<u32>>,
     #[arg(long)]
     pub json: bool,
 }
@@ -424,13 +428,16 @@ fn bench_env(py: Python<'_>, a: &BenchEnvArgs) -> Result<i32> {
     if a.steps == 0 {
         bail!("--steps must be positive");
     }
+    if a.solver.as_ref().is_some_and(|v| v.len() != 2 || v.iter().any(|&n| !(1..=100).contains(&n))) {
+        bail!("--solver ITER,LS: two numbers, each in [1, 100]");
+    }
     let mut rows = Vec::new();
     for &batch in &a.batch {
         let row: EnvBench = bridge::call(
             py,
             "bench_env",
             kwargs(json!({"backend": a.backend.name(), "batch": batch, "steps": a.steps,
-                          "reference": a.reference})),
+                          "reference": a.reference, "solver": a.solver})),
         )?;
         if !a.json {
             eprint!("{}", bench_table(std::slice::from_ref(&row)));
@@ -468,11 +475,11 @@ fn figure_curves(py: Python<'_>, a: &CurvesArgs) -> Result<i32> {
 }
 
 fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
-    use crate::eval::{eval, table};
+    use crate::eval::{eval, table, PROTOCOL_FILE};
 
     // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
     // its defaults, e.g. --seeds 3, refuse the run's policies); --resume on an empty --out starts one
-    let p = if a.resume && a.out.join("protocol.json").is_file() { None } else { Some(eval_protocol(a)?) };
+    let p = if a.resume && a.out.join(PROTOCOL_FILE).is_file() { None } else { Some(eval_protocol(a)?) };
     let (summary, wall) = eval(py, p, &a.out, a.quiet)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

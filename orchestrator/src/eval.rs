@@ -61,6 +61,9 @@ pub struct Method {
     pub kind: MethodKind,
 }
 
+/// The file in an evaluation's folder that holds its `Protocol` (its presence marks a run to resume).
+pub const PROTOCOL_FILE: &str = "protocol.json";
+
 /// Everything that defines the numbers of an evaluation (`protocol.json` in the run folder).
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Protocol {
@@ -470,7 +473,7 @@ pub fn table(s: &Summary) -> String {
 /// protocol `p` in an empty `dir`, or, with `None`, the interrupted one in `dir`, under the
 /// protocol it saved (`--resume`), so the command line need not repeat it.
 pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, quiet: bool) -> Result<(Summary, f64)> {
-    let proto_path = dir.join("protocol.json");
+    let proto_path = dir.join(PROTOCOL_FILE);
     let p = match p {
         None => load_json::<Protocol>(&proto_path)
             .with_context(|| format!("resuming the evaluation in {}", dir.display()))?,

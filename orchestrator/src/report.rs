@@ -25,6 +25,10 @@ pub struct EnvBench {
     pub control_steps_per_s: f64,
     pub physics_steps_per_s: f64,
     pub compile_s: f64,
+    /// MuJoCo's solver iterations and line-search iterations the model stepped with (absent in
+    /// records from before session 12, which all ran at 3 / 5).
+    #[serde(default)]
+    pub solver: Option<[u32; 2]>,
     #[serde(default)]
     pub reference_physics_steps_per_s: Option<f64>,
     #[serde(default)]
@@ -51,14 +55,15 @@ pub fn oracle_table(rows: &[OracleRow]) -> String {
 
 pub fn bench_table(rows: &[EnvBench]) -> String {
     let mut s = format!(
-        "{:<8} {:<28} {:>6} {:>16} {:>16} {:>10}\n",
-        "backend", "device", "batch", "control steps/s", "physics steps/s", "vs native"
+        "{:<8} {:<28} {:>6} {:>6} {:>16} {:>16} {:>10}\n",
+        "backend", "device", "solver", "batch", "control steps/s", "physics steps/s", "vs native"
     );
     for r in rows {
         let ratio = r.ratio_to_reference.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into());
+        let solver = r.solver.map(|[i, l]| format!("{i}/{l}")).unwrap_or_else(|| "-".into());
         s += &format!(
-            "{:<8} {:<28} {:>6} {:>16.0} {:>16.0} {:>10}\n",
-            r.backend, r.device, r.batch, r.control_steps_per_s, r.physics_steps_per_s, ratio
+            "{:<8} {:<28} {:>6} {:>6} {:>16.0} {:>16.0} {:>10}\n",
+            r.backend, r.device, solver, r.batch, r.control_steps_per_s, r.physics_steps_per_s, ratio
         );
     }
     s
@@ -99,7 +104,10 @@ mod tests {
             "seconds":5.0,"control_steps_per_s":163840.0,"physics_steps_per_s":1638400.0,"compile_s":30.0}"#;
         let b: EnvBench = serde_json::from_str(json).unwrap();
         assert_eq!(b.batch, 8192);
-        assert!(b.ratio_to_reference.is_none());
+        assert!(b.ratio_to_reference.is_none() && b.solver.is_none());
         assert!(bench_table(&[b]).contains("163840"));
+        let b: EnvBench = serde_json::from_str(&json.replace("}", r#","solver":[6,8]}"#)).unwrap();
+        assert_eq!(b.solver, Some([6, 8]));
+        assert!(bench_table(&[b]).contains(" 6/8 "));
     }
 }
