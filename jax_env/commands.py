@@ -96,8 +96,8 @@ def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, refere
     """Full environment control steps/s with scripted movers and uniform random robot actions;
     `solver` = [iterations, ls_iterations] overrides the config's (to compare settings in one run)."""
     backend = resolve_backend(backend)
-    cfg = EnvConfig() if solver is None else EnvConfig(solver_iterations=solver[0], ls_iterations=solver[1])
-    env = Env(cfg, backend=backend)
+    override = None if solver is None else {"solver_iterations": solver[0], "ls_iterations": solver[1]}
+    env = Env(EnvConfig.from_dict(override), backend=backend)  # from_dict validates the override
     key = jax.random.key(0)
     s = env.reset(key, batch=batch)
     t0 = time.perf_counter()

@@ -26,7 +26,8 @@ pub struct EnvBench {
     pub physics_steps_per_s: f64,
     pub compile_s: f64,
     /// MuJoCo's solver iterations and line-search iterations the model stepped with (absent in
-    /// records from before session 12, which all ran at 3 / 5).
+    /// records written before session 12, which ran at the setting of their day: 3 / 5 in
+    /// sessions 4-11).
     #[serde(default)]
     pub solver: Option<[u32; 2]>,
     #[serde(default)]

@@ -9,7 +9,8 @@ from jax_env import learner, game
 
 def load(path):
     with safe_open(path, "np") as f:
-        meta = f.metadata(); m = [(k, {"float32": "F32", "int32": "I32"}[f.get_tensor(k).dtype.name], list(f.get_tensor(k).shape), f.get_tensor(k).tobytes()) for k in f.keys()]
+        meta = f.metadata(); tensors = {k: f.get_tensor(k) for k in f.keys()}
+    m = [(k, {"float32": "F32", "int32": "I32"}[a.dtype.name], list(a.shape), a.tobytes()) for k, a in tensors.items()]
     return m, meta["learner"], meta.get("env", "{}")
 
 b = Backend(json.dumps({"backend": "native"}))
@@ -18,14 +19,19 @@ obj = info["objects"].index("power_drill"); pat = info["patterns"].index("arc")
 for path in sys.argv[1:]:
     m, lj, ej = load(path)
     robot = b._policy(lj, m); reading = b._reading(ej)
+
+    @jax.jit  # once per policy: the episodes below reuse the compiled step
+    def act(c, gm, d, k):
+        c, out = learner.act(robot, c, gm.obs_robot, d, k, deterministic=True)
+        return c, b.env.robot_action(gm, out["action"], reading), out["action"]
+
     for seed in range(3):
         b.reset(seed, [obj], [pat], [0.2], [0.3])
         carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1); done = jnp.ones(1, bool)
-        act = jax.jit(lambda c, gm, d, k: (lambda c_o: (c_o[0], b.env.robot_action(gm, c_o[1]["action"], reading), c_o[1]["action"]))(learner.act(robot, c, gm.obs_robot, d, k, deterministic=True)))
         inbox = closed = coll = 0; d12 = []; g_act = []
         for t, k in enumerate(jax.random.split(jax.random.key(seed), 300)):
             carry, a, raw = act(carry, b.state.game, done, k)
-            b.state = b.env.step(b.state, a); gm = b.state.game
+            b.state = b.env.step(b.state, a); gm = b.state.game; done = gm.done  # the LSTM resets only at episode starts
             if bool(gm.done[0]): break
             inbox += int(gm.in_box[0]); closed += int(gm.closed_for[0] > 0); coll += int(gm.collided[0]); d12.append(float(gm.d12[0])); g_act.append(float(raw[0, 4]))
         print(path.split('/')[-2] if 'candidates' in path else path.split('/')[-1], "seed", seed, "steps", t + 1, "success", bool(gm.success[0]),
