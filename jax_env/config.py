@@ -74,6 +74,15 @@ class EnvConfig:
     p_out: float = -0.1
     w_dis: float = 1.0
     r_box: float = 0.1
+    # When R_b is paid. "always": whenever the gripper centre is in the object's box (SPEC §1).
+    # "open_or_holding": not while the gripper has been closed past its closing window without
+    # holding the object. An L-shaped drill's box is mostly empty, and OGAR robots learnt to close
+    # on air inside it and collect R_b until time-out (2 of 3 GraspARL seeds; docs/results/cpu_s12).
+    r_box_mode: str = "always"
+    # Where R_b is paid. "obb": the object's oriented bounding box (SPEC §1). "parts": the boxes the
+    # object is made of (objects.reward_parts), which differs from the OBB only for the drill and
+    # the mustard bottle: the drill's OBB is mostly free space above and beside its L.
+    r_box_region: str = "obb"
     p_coll: float = -0.1
     collision_check: bool = True
     p_time: float = -0.005
@@ -105,6 +114,10 @@ class EnvConfig:
     def validate(self) -> None:
         if self.reward not in ("ogar", "vanilla"):
             raise ValueError(f"env.reward must be 'ogar' or 'vanilla', got {self.reward!r}")
+        if self.r_box_mode not in ("always", "open_or_holding"):
+            raise ValueError(f"env.r_box_mode must be 'always' or 'open_or_holding', got {self.r_box_mode!r}")
+        if self.r_box_region not in ("obb", "parts"):
+            raise ValueError(f"env.r_box_region must be 'obb' or 'parts', got {self.r_box_region!r}")
         if self.grasp_settle_steps < 0:
             raise ValueError("env.grasp_settle_steps must be 0 or more")
         if self.robot_action not in ("target", "velocity"):

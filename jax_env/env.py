@@ -38,7 +38,8 @@ class State:
 
 def home_posture(ch: scene.Chain, cfg: EnvConfig) -> np.ndarray:
     """Joint angles that put the TCP at `cfg.home_tcp`, pointing down (IK from the nominal pose)."""
-    st = game.Statics(half=jnp.zeros((1, 3)), q_home=jnp.asarray(scene.Q_HOME), chain=ch, layout=None,
+    st = game.Statics(half=jnp.zeros((1, 3)), q_home=jnp.asarray(scene.Q_HOME), part_pos=jnp.zeros((1, 3, 3)),
+                      part_half=-jnp.ones((1, 3, 3)), chain=ch, layout=None,
                       cfg=cfg.__class__(**{**cfg.__dict__, "ik_iterations": 60}))
     q = game.ik(st, jnp.asarray(scene.Q_HOME), jnp.asarray(cfg.home_tcp), jnp.asarray(0.0))
     return np.asarray(q)
@@ -68,6 +69,8 @@ class Env:
         self.traj = movers.stack_trajectories([movers.load_trajectory(p, self.cfg) for p in trajectories])
         self.statics = game.Statics(half=jnp.asarray(self.tables.half, jnp.float32),
                                     q_home=jnp.asarray(home_posture(self.chain, self.cfg), jnp.float32),
+                                    part_pos=jnp.asarray(self.tables.part_pos, jnp.float32),
+                                    part_half=jnp.asarray(self.tables.part_half, jnp.float32),
                                     chain=self.chain, layout=self.layout, cfg=self.cfg)
         if backend == "mjx":
             self.backend = backends_mjx(self.model, self.tables, self.cfg.substeps)

@@ -31,6 +31,8 @@ class Statics:
     """Constant arrays the game needs (closed over by the jitted step)."""
     half: jax.Array          # [K, 3] object OBB half extents
     q_home: jax.Array        # [7]
+    part_pos: jax.Array      # [K, 3, 3] R_b's "parts" region (objects.reward_parts)
+    part_half: jax.Array     # [K, 3, 3]
     chain: Any = struct.field(pytree_node=False)
     layout: Any = struct.field(pytree_node=False)
     cfg: Any = struct.field(pytree_node=False)
@@ -258,7 +260,8 @@ def observe(st: Statics, qpos: jax.Array, obj_id: jax.Array) -> tuple[jax.Array,
     R_p = rot_z(yaw)
     obs_m = jnp.concatenate([(tcp - P) @ R_p, rot6(R_p.T @ R_t), ((kp - P) @ R_p).reshape(-1),
                              jnp.array([xy[0], xy[1], jnp.cos(yaw), jnp.sin(yaw)])])
-    geo = dict(tcp=tcp, opos=opos, R_o=R_o, half=half, kp=kp)
+    geo = dict(tcp=tcp, opos=opos, R_o=R_o, half=half, kp=kp,
+               part_pos=st.part_pos[obj_id], part_half=st.part_half[obj_id])
     return obs_r, obs_m, geo
 
 
@@ -269,7 +272,11 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     tcp, opos = geo["tcp"], geo["opos"]
     top = jnp.max(geo["kp"][:, 2])
     d12 = jnp.sqrt((tcp[0] - opos[0]) ** 2 + (tcp[1] - opos[1]) ** 2 + (tcp[2] - top) ** 2)
-    in_box = jnp.all(jnp.abs((tcp - opos) @ geo["R_o"]) <= geo["half"])
+    local = (tcp - opos) @ geo["R_o"]
+    if cfg.r_box_region == "parts":
+        in_box = jnp.any(jnp.all(jnp.abs(local - geo["part_pos"]) <= geo["part_half"], axis=-1))
+    else:
+        in_box = jnp.all(jnp.abs(local) <= geo["half"])
     pads = c_last[0] & c_last[1]
     closed = closed_for > 0
     grasping = pads & closed
@@ -282,7 +289,10 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     collided = jnp.any(c_any) & ~grasping & ~closing
     p_dis = -cfg.w_dis * d12
     if cfg.reward == "ogar":
-        shaped = jnp.where(in_box, cfg.r_box, p_dis) + cfg.p_time
+        paid = in_box
+        if cfg.r_box_mode == "open_or_holding":  # closed on nothing past the closing window: no R_b
+            paid = paid & ~(closed & ~grasping & (closed_for > cfg.grasp_settle_steps))
+        shaped = jnp.where(paid, cfg.r_box, p_dis) + cfg.p_time
         if cfg.collision_check:
             shaped = shaped + jnp.where(collided, cfg.p_coll, 0.0)
     else:

@@ -140,6 +140,20 @@ class ObjectTables:
     grasp_pos: np.ndarray     # [K, 3]
     grasp_yaw: np.ndarray     # [K]
     grasp_width: np.ndarray   # [K]
+    part_pos: np.ndarray      # [K, 3, 3] centres of the boxes R_b's "parts" region is made of
+    part_half: np.ndarray     # [K, 3, 3] their half extents (-1: an unused slot, never entered)
+
+
+def reward_parts(o: YcbObject) -> tuple[np.ndarray, np.ndarray]:
+    """The boxes of env.r_box_region = "parts": an object made of boxes is the union of its boxes
+    (the drill's L, the bottle's body, shoulder and cap), an object with a capsule its OBB (a can
+    fills it but for the edges). Single-box objects are their OBB either way."""
+    slots = [(s.pos, s.size) for s in o.boxes] if o.capsule is None else [((0.0, 0.0, 0.0), o.half)]
+    pos = np.zeros((3, 3))
+    half = -np.ones((3, 3))
+    for k, (p, h) in enumerate(slots):
+        pos[k], half[k] = p, h
+    return pos, half
 
 
 def compile_object_models(xml_path) -> list:
@@ -183,4 +197,6 @@ def build_tables(models: Sequence) -> ObjectTables:
         grasp_pos=np.array([o.grasp_pos for o in OBJECTS]),
         grasp_yaw=np.array([o.grasp_yaw for o in OBJECTS]),
         grasp_width=np.array([o.grasp_width for o in OBJECTS]),
+        part_pos=np.array([reward_parts(o)[0] for o in OBJECTS]),
+        part_half=np.array([reward_parts(o)[1] for o in OBJECTS]),
     )

@@ -45,6 +45,56 @@ def test_ogar_reward_inside_box_and_close_mover_penalty():
     assert float(r["r2"]) == pytest.approx(d - cfg.d_safe, abs=1e-6)
 
 
+def test_r_box_mode_withholds_r_b_from_a_gripper_closed_on_nothing():
+    spec, fix = EnvConfig(), EnvConfig.from_dict({"r_box_mode": "open_or_holding"})
+    geo = _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07])
+    late = spec.grasp_settle_steps + 1
+    r_b = spec.r_box + spec.p_time
+    for cfg in (spec, fix):  # open, in the closing window, or holding the object: R_b either way
+        for closed_for, pads in ((0, NO_CONTACT), (1, NO_CONTACT), (spec.grasp_settle_steps, NO_CONTACT), (late, PADS)):
+            r = game.rewards(cfg, geo, 0.07, closed_for, pads, pads, TOP)
+            assert float(r["r1"]) == pytest.approx(r_b, abs=1e-6), (cfg.r_box_mode, closed_for)
+    # closed past the window with neither pad on the object: the spec's rule still pays R_b, the
+    # fix pays the distance term instead (d12 to the top centre (0.4, 0, 0.12))
+    r = game.rewards(spec, geo, 0.07, late, NO_CONTACT, NO_CONTACT, TOP)
+    assert float(r["r1"]) == pytest.approx(r_b, abs=1e-6)
+    r = game.rewards(fix, geo, 0.07, late, NO_CONTACT, NO_CONTACT, TOP)
+    assert bool(r["in_box"])
+    assert float(r["r1"]) == pytest.approx(-np.hypot(0.01, 0.03) + fix.p_time, abs=1e-6)
+    with pytest.raises(ValueError, match="r_box_mode"):
+        EnvConfig.from_dict({"r_box_mode": "sometimes"})
+
+
+def test_r_box_region_parts_pays_r_b_inside_the_drills_l_not_in_its_empty_box():
+    drill = objects.OBJECTS[objects.NAMES.index("power_drill")]
+    pos, half = objects.reward_parts(drill)
+    opos = jnp.asarray([0.4, 0.0, 0.07])
+
+    def geo(local):
+        g = _geo(opos + jnp.asarray(local), opos, drill.half)
+        return {**g, "part_pos": jnp.asarray(pos, jnp.float32), "part_half": jnp.asarray(half, jnp.float32)}
+
+    obb, parts = EnvConfig(), EnvConfig.from_dict({"r_box_region": "parts"})
+    r_b = obb.r_box + obb.p_time
+    empty = geo([-0.06, 0.0, 0.02])   # in the OBB, beside the handle and below the barrel's end: air
+    handle = geo([0.02, 0.0, 0.0075])  # the oracle's grasp point, inside the handle
+    for g in (empty, handle):
+        assert float(game.rewards(obb, g, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)["r1"]) == pytest.approx(r_b, abs=1e-6)
+    r = game.rewards(parts, handle, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
+    assert bool(r["in_box"]) and float(r["r1"]) == pytest.approx(r_b, abs=1e-6)
+    r = game.rewards(parts, empty, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
+    assert not bool(r["in_box"]) and float(r["r1"]) == pytest.approx(-float(r["d12"]) + parts.p_time, abs=1e-6)
+    # a single-box object's parts are its OBB; a can's region is its OBB
+    for o in objects.OBJECTS:
+        pos, half = objects.reward_parts(o)
+        if len(o.boxes) == 1:
+            np.testing.assert_allclose(pos[0], 0.0, atol=1e-9)
+            np.testing.assert_allclose(half[0], o.half, atol=1e-9)
+            assert np.all(half[1:] < 0)
+    with pytest.raises(ValueError, match="r_box_region"):
+        EnvConfig.from_dict({"r_box_region": "hull"})
+
+
 def test_collision_penalty_and_its_ablation():
     cfg = EnvConfig()
     touch = NO_CONTACT.at[4].set(True)  # the hand touches the object

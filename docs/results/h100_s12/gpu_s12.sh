@@ -3,10 +3,10 @@
 # three training seeds per RL method (issue 5), and the env step at 6 / 8 against 3 / 5 (issue 2).
 # Resumable: each call continues where the last stopped (runs/s12 on a warm machine, else
 # .carry/s12.tgz brought back from the previous call). usage: LIM=570 PHASE=1|2 bash gpu_s12.sh
-#   PHASE=1: env benchmark; the baselines' units (base/) and, at the same time, the RL units of
+#   PHASE=1: the baselines' units (base/) and, at the same time, the RL units of
 #            the three training seeds (rl/; seed 2 trained on the CPU earlier in the session)
 #   PHASE=2: main/ (all four methods, three seeds) takes those units as they are, runs what is
-#            missing and writes the report; then the training benchmark
+#            missing and writes the report; then the env and training benchmarks
 set -u
 T0=$(date +%s); LIM=${LIM:-570}; PHASE=${PHASE:-1}
 left() { echo $(( LIM - ($(date +%s) - T0) )); }
@@ -42,10 +42,7 @@ bench_env() {  # file, args...
 }
 
 if [ "$PHASE" = 1 ]; then
-  # 1. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5.
-  bench_env bench_env_6_8.json --batch 8192
-  bench_env bench_env_3_5.json --batch 8192 --solver 3,5
-  # 2. The baselines' units (three seeds; their episodes, like every method's, come from the run
+  # 1. The baselines' units (three seeds; their episodes, like every method's, come from the run
   #    seed) and, sharing the GPU with them, the RL units of the three training seeds: the
   #    baselines are bound by their controllers on the CPU cores and by the latency of single env
   #    steps, the policies' episodes are one lax.scan, so the two overlap.
@@ -60,7 +57,7 @@ if [ "$PHASE" = 1 ]; then
   [ -f runs/s12/rl.done ] && [ -f runs/s12/base.done ] && PHASE=2
 fi
 if [ "$PHASE" = 2 ]; then
-  # 3. One evaluation of all four methods: the units above are the units main/ would run (a unit's
+  # 2. One evaluation of all four methods: the units above are the units main/ would run (a unit's
   #    episodes depend on the run seed, the seed index and the pattern only, its policy on the seed
   #    index), so they are copied in and --resume runs whatever is missing, then writes the report.
   if [ ! -f runs/s12/main/protocol.json ]; then
@@ -71,6 +68,10 @@ if [ "$PHASE" = 2 ]; then
     --policy grasparl=policies/grasparl/robot.safetensors,$H/grasparl.safetensors,$S2/grasparl_seed2.safetensors \
     --policy vanilla_rl=policies/vanilla_rl/robot.safetensors,$H/vanilla_rl.safetensors,$S2/vanilla_rl_seed2.safetensors \
     --seeds 3 || exit 0
+  # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
+  #    evaluation since session 13: device time is scarce, and the evaluation comes first).
+  [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
+  [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
   # 4. Training throughput at the default batch (4096) on the new physics.
   if [ ! -f runs/s12/bench_train.json ] && [ $(left) -gt 200 ]; then
     timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --batch 4096 --iterations 5 --backend mjx --json \

@@ -1,7 +1,7 @@
 """Why GraspARL seed 2 fails the drill: per episode (arc, speed ratio 0.2-0.3, native physics), the
-steps with the gripper centre in the OBB, closed, and colliding. usage: python drill_diag.py POLICY...
+steps with the gripper centre in the OBB, closed, and colliding. usage: [DIAG_ENV=JSON] python drill_diag.py POLICY...
 (from the repo root: .venv/bin/python docs/results/cpu_s12/drill/drill_diag.py FILE...)"""
-import json, sys
+import json, os, sys
 import numpy as np, jax, jax.numpy as jnp
 from safetensors import safe_open
 from jax_env.backend import Backend
@@ -13,7 +13,8 @@ def load(path):
     m = [(k, {"float32": "F32", "int32": "I32"}[a.dtype.name], list(a.shape), a.tobytes()) for k, a in tensors.items()]
     return m, meta["learner"], meta.get("env", "{}")
 
-b = Backend(json.dumps({"backend": "native"}))
+# DIAG_ENV='{"r_box_region": "parts"}' runs it with those [env] keys (in_box is then that test)
+b = Backend(json.dumps({"backend": "native", "env": json.loads(os.environ.get("DIAG_ENV", "{}"))}))
 info = json.loads(b.info())
 obj = info["objects"].index("power_drill"); pat = info["patterns"].index("arc")
 for path in sys.argv[1:]:
