@@ -191,12 +191,13 @@ def compile_object_models(xml_path) -> list:
 
 def build_tables(models: Sequence) -> ObjectTables:
     """Stacks the per-object model arrays that differ between objects (for MJX model batching)."""
+    parts = [reward_parts(o) for o in OBJECTS]
     return ObjectTables(
         model={name: np.stack([getattr(m, name) for m in models]) for name in MODEL_ARRAYS},
         half=np.array([o.half for o in OBJECTS]),
         grasp_pos=np.array([o.grasp_pos for o in OBJECTS]),
         grasp_yaw=np.array([o.grasp_yaw for o in OBJECTS]),
         grasp_width=np.array([o.grasp_width for o in OBJECTS]),
-        part_pos=np.array([reward_parts(o)[0] for o in OBJECTS]),
-        part_half=np.array([reward_parts(o)[1] for o in OBJECTS]),
+        part_pos=np.array([pos for pos, _ in parts]),
+        part_half=np.array([half for _, half in parts]),
     )
