@@ -85,6 +85,12 @@ class EnvConfig:
     r_box_region: str = "obb"
     p_coll: float = -0.1
     collision_check: bool = True
+    # Which collisions P_coll charges. "any": every robot-object touch other than a grasp (SPEC §1).
+    # "open_pads": not the finger pads of an open gripper, so a robot can explore lowering its open
+    # jaw beside or against the object; hand, arm and a closed gripper's pads are still charged,
+    # and reported collisions stay SPEC's either way. OGAR seed 2 never learnt the drill while
+    # no_cc did (docs/results/cpu_s13), which points at P_coll on the descent.
+    collision_rule: str = "any"
     p_time: float = -0.005
     d_safe: float = 0.2
     lift_height: float = 0.05         # m above the object's initial height counts as success
@@ -118,6 +124,8 @@ class EnvConfig:
             raise ValueError(f"env.r_box_mode must be 'always' or 'open_or_holding', got {self.r_box_mode!r}")
         if self.r_box_region not in ("obb", "parts"):
             raise ValueError(f"env.r_box_region must be 'obb' or 'parts', got {self.r_box_region!r}")
+        if self.collision_rule not in ("any", "open_pads"):
+            raise ValueError(f"env.collision_rule must be 'any' or 'open_pads', got {self.collision_rule!r}")
         if self.grasp_settle_steps < 0:
             raise ValueError("env.grasp_settle_steps must be 0 or more")
         if self.robot_action not in ("target", "velocity"):

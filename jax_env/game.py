@@ -294,7 +294,10 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
             paid = paid & ~(closed & ~grasping & (closed_for > cfg.grasp_settle_steps))
         shaped = jnp.where(paid, cfg.r_box, p_dis) + cfg.p_time
         if cfg.collision_check:
-            shaped = shaped + jnp.where(collided, cfg.p_coll, 0.0)
+            charged = collided
+            if cfg.collision_rule == "open_pads":  # an open jaw's pads may touch while it explores
+                charged = charged & (closed | jnp.any(c_any[2:]))
+            shaped = shaped + jnp.where(charged, cfg.p_coll, 0.0)
     else:
         shaped = p_dis
     r1 = jnp.where(success, cfg.r_success, jnp.where(fell, cfg.p_out, shaped))

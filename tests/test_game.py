@@ -127,6 +127,24 @@ def test_one_pad_on_a_closing_gripper_is_a_grasp_under_way_not_a_collision():
     assert bool(game.rewards(cfg, geo, 0.07, late, one_pad, one_pad, TOP)["collided"])
 
 
+def test_collision_rule_open_pads_frees_an_open_jaws_pads_only():
+    spec, free = EnvConfig(), EnvConfig.from_dict({"collision_rule": "open_pads"})
+    geo = _geo([0.4, 0.02, 0.09], [0.4, 0.0, 0.07])
+    one_pad = NO_CONTACT.at[0].set(True)
+    hand = one_pad.at[2].set(True)
+    late = spec.grasp_settle_steps + 1
+    for touch, closed_for, charged in ((one_pad, 0, False), (PADS, 0, False), (hand, 0, True),
+                                       (one_pad, late, True)):
+        a = game.rewards(spec, geo, 0.07, closed_for, touch, touch, TOP)
+        b = game.rewards(free, geo, 0.07, closed_for, touch, touch, TOP)
+        # the reported collision is SPEC's under either rule; only the penalty differs
+        assert bool(a["collided"]) and bool(b["collided"]), (touch, closed_for)
+        want = float(a["r1"]) - (0.0 if charged else spec.p_coll)
+        assert float(b["r1"]) == pytest.approx(want, abs=1e-6), (touch, closed_for)
+    with pytest.raises(ValueError, match="collision_rule"):
+        EnvConfig.from_dict({"collision_rule": "never"})
+
+
 def test_success_fall_and_vanilla():
     cfg = EnvConfig()
     lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
