@@ -341,7 +341,9 @@ mod tests {
     #[test]
     fn shipped_configs_parse() {
         let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs");
-        for name in ["grasparl", "vanilla_rl", "no_adv", "no_ogar", "no_cc", "no_adv_no_ogar", "smoke"] {
+        let names =
+            ["grasparl", "grasparl_open_pads", "vanilla_rl", "no_adv", "no_ogar", "no_cc", "no_adv_no_ogar", "smoke"];
+        for name in names {
             let path = dir.join(format!("{name}.toml"));
             let text = std::fs::read_to_string(&path).unwrap();
             TrainConfig::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
