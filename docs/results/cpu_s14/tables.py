@@ -1,0 +1,50 @@
+"""The tables of this folder's README from eval_3seeds/results.csv: SR (Wilson 95 %) per method
+over all speeds, at speed ratios <= 0.5 and above, per seed, and per object. Run from the
+repository root: .venv/bin/python docs/results/cpu_s14/tables.py [RESULTS_CSV]"""
+
+import csv
+import gzip
+import math
+import sys
+from collections import defaultdict
+
+path = sys.argv[1] if len(sys.argv) > 1 else "docs/results/cpu_s14/eval_3seeds/results.csv.gz"
+rows = list(csv.DictReader((gzip.open if path.endswith(".gz") else open)(path, "rt")))
+methods = list(dict.fromkeys(r["method"] for r in rows))
+objects = list(dict.fromkeys(r["object"] for r in rows))
+
+
+def sr(sel: list) -> str:
+    n, k = len(sel), sum(r["success"] == "true" for r in sel)
+    if not n:
+        return "-"
+    p, z = k / n, 1.96
+    c = (p + z * z / (2 * n)) / (1 + z * z / n)
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return f"{p:.3f} ({c - h:.2f}-{c + h:.2f})"
+
+
+by = defaultdict(list)
+for r in rows:
+    by[r["method"]].append(r)
+seeds = sorted({r["seed"] for r in rows})
+print("| method | episodes | SR, all speeds | speed <= 0.5 | speed > 0.5 | " + " | ".join(f"seed {s}" for s in seeds) + " | mean length | with a collision | fell off |")
+print("| --- | ---: | ---: | ---: | ---: |" + " ---: |" * (len(seeds) + 3))
+for m in methods:
+    e = by[m]
+    lo = [r for r in e if float(r["speed_hi"]) <= 0.5 + 1e-9]
+    hi = [r for r in e if float(r["speed_hi"]) > 0.5 + 1e-9]
+    per_seed = [sr([r for r in e if r["seed"] == s]).split(" ")[0] for s in seeds]
+    ael = sum(int(r["length"]) for r in e) / len(e)
+    frac = lambda col: sum(r[col] == "true" for r in e) / len(e)
+    print(f"| {m} | {len(e)} | {sr(e)} | {sr(lo)} | {sr(hi)} | " + " | ".join(per_seed)
+          + f" | {ael:.1f} | {frac('collided'):.2f} | {frac('fell'):.2f} |")
+print()
+print("| method | " + " | ".join(o.replace("_", " ") for o in objects) + " |")
+print("| --- |" + " ---: |" * len(objects))
+for m in methods:
+    print(f"| {m} | " + " | ".join(sr([r for r in by[m] if r["object"] == o]).split(" ")[0] for o in objects) + " |")
+print()
+print("drill per seed: " + "; ".join(
+    f"{m} " + "/".join(sr([r for r in by[m] if r["object"] == "power_drill" and r["seed"] == s]).split(" ")[0]
+                       for s in seeds) for m in methods))
