@@ -48,3 +48,9 @@ print()
 print("drill per seed: " + "; ".join(
     f"{m} " + "/".join(sr([r for r in by[m] if r["object"] == "power_drill" and r["seed"] == s]).split(" ")[0]
                        for s in seeds) for m in methods))
+print()
+his = sorted({r["speed_hi"] for r in rows}, key=float)
+print("| speed ratio <= | " + " | ".join(f"{float(h):g}" for h in his) + " |")
+print("| --- |" + " ---: |" * len(his))
+for m in methods:
+    print(f"| {m} | " + " | ".join(sr([r for r in by[m] if r["speed_hi"] == h]).split(" ")[0][:4] for h in his) + " |")
