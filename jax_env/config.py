@@ -88,8 +88,8 @@ class EnvConfig:
     # Which collisions P_coll charges. "any": every robot-object touch other than a grasp (SPEC §1).
     # "open_pads": not the finger pads of an open gripper, so a robot can explore lowering its open
     # jaw beside or against the object; hand, arm and a closed gripper's pads are still charged,
-    # and reported collisions stay SPEC's either way. OGAR seed 2 never learnt the drill while
-    # no_cc did (docs/results/cpu_s13), which points at P_coll on the descent.
+    # and reported collisions stay SPEC's either way. With it all three seeds learnt the drill,
+    # which SPEC's rule missed in two of three (docs/results/cpu_s14).
     collision_rule: str = "any"
     p_time: float = -0.005
     d_safe: float = 0.2

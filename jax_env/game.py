@@ -285,7 +285,8 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     # pads alone touching a gripper in its closing window is a grasp under way (one pad meets the
     # object first), not a collision: penalising it taught OGAR robots never to close on the short
     # objects. A gripper closed for longer (pushing with its fingers) collides as any link does.
-    closing = closed & (closed_for <= cfg.grasp_settle_steps) & ~jnp.any(c_any[2:])
+    links = jnp.any(c_any[2:])  # the hand or an arm link, anything but the two pads
+    closing = closed & (closed_for <= cfg.grasp_settle_steps) & ~links
     collided = jnp.any(c_any) & ~grasping & ~closing
     p_dis = -cfg.w_dis * d12
     if cfg.reward == "ogar":
@@ -296,7 +297,7 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
         if cfg.collision_check:
             charged = collided
             if cfg.collision_rule == "open_pads":  # an open jaw's pads may touch while it explores
-                charged = charged & (closed | jnp.any(c_any[2:]))
+                charged = charged & (closed | links)
             shaped = shaped + jnp.where(charged, cfg.p_coll, 0.0)
     else:
         shaped = p_dis
