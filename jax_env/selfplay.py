@@ -8,6 +8,7 @@ movers of each slot (`mover=None`: vanilla RL, the w/o-ADV ablation, evaluation)
 
 from __future__ import annotations
 
+import functools
 from typing import Any
 
 import jax
@@ -205,18 +206,38 @@ class NativeRollout:
         return c.replace(env=c.env.replace(phys=phys)), seg_r, seg_m, stats
 
 
-def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array,
-               reading: EnvConfig | None) -> tuple:
-    s, rc, done_prev, finished, success, length, coll, fell = c
-    rc, ro = learner.act(robot, rc, s.game.obs_robot, done_prev, k, deterministic=True)
-    a = env.robot_action(s.game, ro["action"], reading)
-    s = env._step_mjx(s, a, None, scripted=True) if env.backend.name == "mjx" else env.step(s, a)
-    g = s.game
+def _eval_act(env: Env, reading: EnvConfig | None, robot: learner.LearnerState, rc: Any, gm: Any,
+              done_prev: jax.Array, k: jax.Array) -> tuple[Any, jax.Array]:
+    rc, ro = learner.act(robot, rc, gm.obs_robot, done_prev, k, deterministic=True)
+    return rc, env.robot_action(gm, ro["action"], reading)
+
+
+def _eval_book(acc: tuple, g: Any, final_t: jax.Array) -> tuple[jax.Array, tuple]:
+    """After a step to game state `g`: which slots are done, and each slot's first episode's
+    outcome so far (finished, success, length, collided, fell)."""
+    finished, success, length, coll, fell = acc
     done = g.terminated | g.truncated
     live = ~finished
     first = live & done
-    return (s, rc, done, finished | done, success | (first & g.success), jnp.where(first, s.final_t, length),
-            coll | (live & g.collided), fell | (first & g.fell))
+    return done, (finished | done, success | (first & g.success), jnp.where(first, final_t, length),
+                  coll | (live & g.collided), fell | (first & g.fell))
+
+
+def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array,
+               reading: EnvConfig | None) -> tuple:
+    s, rc, done_prev, *acc = c
+    rc, a = _eval_act(env, reading, robot, rc, s.game, done_prev, k)
+    s = env._step_mjx(s, a, None, scripted=True)
+    done, acc = _eval_book(tuple(acc), s.game, s.final_t)
+    return (s, rc, done, *acc)
+
+
+@functools.lru_cache(maxsize=16)
+def _native_eval_fns(env: Env, reading: EnvConfig | None) -> tuple[Any, Any]:
+    """The policy step and the bookkeeping of `evaluate` on the native backend, jitted once per
+    environment and action reading: run op by op they cost ~160 ms a step at batch 60 on 2 CPU
+    cores, ten times the native physics step (session 15)."""
+    return jax.jit(functools.partial(_eval_act, env, reading)), jax.jit(_eval_book)
 
 
 def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int,
@@ -226,9 +247,9 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
     action reading when it is not the environment's (EnvConfig.with_action_reading).
 
     On MJX the whole evaluation is one `lax.scan` (jit it with `steps` static); on the native
-    CPU backend the physics is C code outside JAX, so the steps run as a Python loop of policy
-    calls (op by op: small next to the physics) and native physics steps, ending early once
-    every slot has finished."""
+    CPU backend the physics is C code outside JAX, so the steps run as a Python loop of jitted
+    policy steps, native physics steps and jitted bookkeeping, ending early once every slot has
+    finished."""
     B = s.game.t.shape[0]
     carry0 = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], B)
     f = jnp.zeros(B, bool)
@@ -237,11 +258,16 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
     if env.backend.name == "mjx":
         c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k, reading), ()), init, keys)
     else:
-        c = init
+        act, book = _native_eval_fns(env, reading)
+        # the physics state stays numpy (float64) outside the jitted functions
+        rc, done, acc = carry0, init[2], init[3:]
         for k in keys:
-            c = _eval_step(env, robot, c, k, reading)
-            if bool(c[3].all()):
+            rc, a = act(robot, rc, s.game, done, k)
+            s = env.step(s, a)
+            done, acc = book(acc, s.game, s.final_t)
+            if bool(acc[0].all()):
                 break
+        c = (s, rc, done, *acc)
     _, _, _, finished, success, length, coll, fell = c
     return {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
             "collided": coll, "fell": fell}
