@@ -16,6 +16,7 @@ RUNS = {
     "no_cc seed 2 (s13)": "docs/results/cpu_s13/no_cc_seed2/metrics.jsonl.gz",
     "OGAR open_pads seeds 0/1/2 (s14)": "docs/results/cpu_s14/grasparl_open_pads/metrics.jsonl.gz",
     "vanilla RL seed 2 (s12)": "docs/results/cpu_s12/vanilla_rl_seed2/metrics.jsonl.gz",
+    "vanilla RL seeds 0/1/2 (s15)": "docs/results/cpu_s15/vanilla_rl_3m/metrics.jsonl.gz",
 }
 MARKS = [0.25e6, 0.5e6, 0.75e6, 1e6, 1.5e6, 2e6, 2.5e6, 3e6]
 

@@ -1,6 +1,7 @@
 #!/bin/bash
 # Session 12 on the H100: the full protocol on the fixed physics (invweight swap, solver 6 / 8) with
 # three training seeds per RL method (issue 5), and the env step at 6 / 8 against 3 / 5 (issue 2).
+# Since session 15 it also evaluates session 14's grasparl_open_pads seeds.
 # Resumable: each call continues where the last stopped (runs/s12 on a warm machine, else
 # .carry/s12.tgz brought back from the previous call). usage: LIM=570 PHASE=1|2 bash gpu_s12.sh
 #   PHASE=1: the baselines' units (base/) and, at the same time, the RL units of
@@ -21,6 +22,8 @@ trap pack EXIT
 
 H=docs/results/h100_s10/policies
 S2=docs/results/cpu_s12/policies   # seed 2, trained on the CPU (native) in session 12
+OP=docs/results/cpu_s14/policies   # grasparl_open_pads seeds 0-2, trained on the CPU in session 14
+OPP="--policy grasparl_open_pads=$OP/grasparl_open_pads_seed0.safetensors,$OP/grasparl_open_pads_seed1.safetensors,$OP/grasparl_open_pads_seed2.safetensors"
 COMMON="--patterns arc,oval,random_waypoint,random_action --speed-ratios 0.1:1.0 --objects all --episodes 50"
 run_eval() {  # name, args...
   local name=$1; shift
@@ -47,7 +50,7 @@ if [ "$PHASE" = 1 ]; then
   #    baselines are bound by their controllers on the CPU cores and by the latency of single env
   #    steps, the policies' episodes are one lax.scan, so the two overlap.
   export XLA_PYTHON_CLIENT_MEM_FRACTION=0.45
-  run_eval rl --methods grasparl,vanilla_rl \
+  run_eval rl --methods grasparl,grasparl_open_pads,vanilla_rl $OPP \
     --policy grasparl=policies/grasparl/robot.safetensors,$H/grasparl.safetensors,$S2/grasparl_seed2.safetensors \
     --policy vanilla_rl=policies/vanilla_rl/robot.safetensors,$H/vanilla_rl.safetensors,$S2/vanilla_rl_seed2.safetensors \
     --seeds 3 > /dev/null &
@@ -64,7 +67,7 @@ if [ "$PHASE" = 2 ]; then
     mkdir -p runs/s12/main/units
     cp runs/s12/rl/units/* runs/s12/base/units/* runs/s12/main/units/ 2>/dev/null
   fi
-  run_eval main --methods grasparl,vanilla_rl,ukf_cp,dgrma \
+  run_eval main --methods grasparl,grasparl_open_pads,vanilla_rl,ukf_cp,dgrma $OPP \
     --policy grasparl=policies/grasparl/robot.safetensors,$H/grasparl.safetensors,$S2/grasparl_seed2.safetensors \
     --policy vanilla_rl=policies/vanilla_rl/robot.safetensors,$H/vanilla_rl.safetensors,$S2/vanilla_rl_seed2.safetensors \
     --seeds 3 || exit 0
