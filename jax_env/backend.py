@@ -130,13 +130,10 @@ class Backend:
         trace = [rows[0] + self.poses()[0]]
         carry = learner.init_carry(robot.cfg, game.OBS_ROBOT, 1)
         done = jnp.ones(1, bool)
-        def act(c, gm, d, k):
-            c, out = learner.act(robot, c, gm.obs_robot, d, k, deterministic=True)
-            return c, self.env.robot_action(gm, out["action"], reading)
-        act = jax.jit(act)
+        act, _ = selfplay.stepwise_eval_fns(self.env, reading)  # the evaluation's own policy step
         key = jax.random.fold_in(jax.random.key(seed), 7)
         for k in jax.random.split(key, self.cfg.max_steps):
-            carry, a = act(carry, self.state.game, done, k)
+            carry, a = act(robot, carry, self.state.game, done, k)
             self.state = self.env.step(self.state, a)
             done = self.state.game.done
             if bool(done[0]):

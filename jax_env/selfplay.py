@@ -233,10 +233,11 @@ def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array,
 
 
 @functools.lru_cache(maxsize=16)
-def _native_eval_fns(env: Env, reading: EnvConfig | None) -> tuple[Any, Any]:
-    """The policy step and the bookkeeping of `evaluate` on the native backend, jitted once per
-    environment and action reading: run op by op they cost ~160 ms a step at batch 60 on 2 CPU
-    cores, ten times the native physics step (session 15)."""
+def stepwise_eval_fns(env: Env, reading: EnvConfig | None) -> tuple[Any, Any]:
+    """The deterministic policy step `(robot, carry, game, done_prev, key) -> (carry, action)` and
+    the bookkeeping of `evaluate`, jitted once per environment and action reading, for loops
+    that step the environment from Python (the native backend, recordings): run op by op they
+    cost ~160 ms a step at batch 60 on 2 CPU cores, ten times the native physics step."""
     return jax.jit(functools.partial(_eval_act, env, reading)), jax.jit(_eval_book)
 
 
@@ -257,8 +258,9 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
     keys = jax.random.split(key, steps)
     if env.backend.name == "mjx":
         c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k, reading), ()), init, keys)
+        acc = c[3:]
     else:
-        act, book = _native_eval_fns(env, reading)
+        act, book = stepwise_eval_fns(env, reading)
         # the physics state stays numpy (float64) outside the jitted functions
         rc, done, acc = carry0, init[2], init[3:]
         for k in keys:
@@ -267,7 +269,6 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
             done, acc = book(acc, s.game, s.final_t)
             if bool(acc[0].all()):
                 break
-        c = (s, rc, done, *acc)
-    _, _, _, finished, success, length, coll, fell = c
+    finished, success, length, coll, fell = acc
     return {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
             "collided": coll, "fell": fell}
