@@ -44,6 +44,15 @@ def test_config_errors_name_the_file_and_line(tmp_path, text, expect):
     assert not (tmp_path / "run" / "state.json").exists()
 
 
+def test_a_variants_error_names_the_file_that_set_the_key(tmp_path):
+    (tmp_path / "base.toml").write_text("[run]\nseed = 1\n\n[env]\nmax_step = 300\n")
+    cfg = tmp_path / "variant.toml"
+    cfg.write_text('extends = "base.toml"\n\n[env]\nreward = "vanilla"\n')
+    r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run")])
+    assert r.returncode != 0
+    assert "base.toml, line 5" in r.stderr and "env.max_step" in r.stderr, r.stderr
+
+
 def test_check_config_reports_python_tables():
     assert json.loads(check_config(json.dumps({"env": {"reward": "ogar"}}))) == []
     p = json.loads(check_config(json.dumps({"mover": {"epochs": 0}})))

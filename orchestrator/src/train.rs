@@ -27,7 +27,7 @@ use serde_json::{json, Value};
 
 use crate::checkpoint::{load_json, load_map, save_json, save_map, write_atomic, TensorMap};
 use crate::pool::{splitmix, Pool};
-use crate::train_config::{describe, Mode, TrainConfig};
+use crate::train_config::{Mode, Sources, TrainConfig};
 use crate::trainer::{PyTrainer, Slots};
 
 const STATE_VERSION: u32 = 1;
@@ -103,14 +103,13 @@ pub struct TrainArgs {
 }
 
 /// Loads and validates a training config (all tables; file and line in every error).
-pub fn load_config(py: Python<'_>, path: &Path) -> Result<(TrainConfig, String)> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    let cfg = TrainConfig::parse(path, &text).map_err(anyhow::Error::msg)?;
+pub fn load_config(py: Python<'_>, path: &Path) -> Result<(TrainConfig, Sources)> {
+    let (cfg, sources) = TrainConfig::load(path).map_err(anyhow::Error::msg)?;
     let tables = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover});
     if let Some(p) = PyTrainer::check_config(py, &tables.to_string())?.first() {
-        bail!("{}", describe(path, &text, p));
+        bail!("{}", sources.describe(p));
     }
-    Ok((cfg, text))
+    Ok((cfg, sources))
 }
 
 struct Run<'py> {
@@ -665,11 +664,11 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             cfg.run.population = false;
         }
     };
-    let (cfg, text) = if a.resume {
+    let (cfg, sources) = if a.resume {
         if !dir.join("state.json").exists() {
             bail!("{}: nothing to resume (no state.json)", dir.display());
         }
-        let (old, text) = load_config(py, &saved)?;
+        let (old, sources) = load_config(py, &saved)?;
         // the same config file (and flags) as the run's start may be repeated: compared as configs,
         // since the run folder keeps the effective config without the file's comments and layout
         if let Some(c) = &a.config {
@@ -679,19 +678,19 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                 bail!("--resume with a config that differs from {}; omit --config to continue", saved.display());
             }
         }
-        (old, text)
+        (old, sources)
     } else {
         let c = a.config.as_ref().context("--config is required for a new run")?;
         if dir.join("state.json").exists() {
             bail!("{} already holds a run; pass --resume to continue it or choose another --out", dir.display());
         }
-        let (mut cfg, text) = load_config(py, c)?;
+        let (mut cfg, sources) = load_config(py, c)?;
         fold(&mut cfg);
-        (cfg, text)
+        (cfg, sources)
     };
-    let problems = cfg.problems();
-    if let Some(p) = problems.first() {
-        bail!("{}", describe(&saved, &text, p));
+    // --seeds / --population folded in may be out of range
+    if let Some(p) = cfg.problems().first() {
+        bail!("{}", sources.describe(p));
     }
     // the effective config (with --seeds/--population folded in) is what a resume reads
     let effective = toml::to_string(&cfg).context("serialising the config")?;

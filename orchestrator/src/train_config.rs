@@ -4,8 +4,12 @@
 //! The orchestrator's own tables (`run`, `schedule`, `pool`, `selection`, `finetune`) are typed
 //! here; `env`, `robot` and `mover` are the Python side's `EnvConfig` and `LearnerConfig`, passed
 //! through as tables and checked by `jax_env.trainer.check_config` (same file/line errors).
+//!
+//! A variant names what it changes only: `extends = "grasparl.toml"` (a path relative to the file)
+//! takes every table of that file, and the variant's keys replace the base's one by one. Each file
+//! is checked on its own first, so an error names the file and line where the key was written.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
@@ -201,6 +205,9 @@ pub const TEST_PATTERNS: [&str; 4] = ["arc", "oval", "random_waypoint", "random_
 #[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrainConfig {
+    /// The base config this file changes (resolved by `Sources`; never in a run's saved config).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extends: Option<String>,
     pub run: RunConfig,
     pub schedule: ScheduleConfig,
     pub pool: PoolConfig,
@@ -217,27 +224,28 @@ pub struct TrainConfig {
 /// The line (1-based) where `key` is set inside `[table]` of a TOML text, else the table's
 /// header line, else None.
 pub fn line_of(text: &str, table: &str, key: Option<&str>) -> Option<usize> {
+    key.and_then(|k| key_line(text, table, k)).or_else(|| header_line(text, table))
+}
+
+fn header_line(text: &str, table: &str) -> Option<usize> {
+    text.lines().position(|l| l.trim().strip_prefix('[').map(|r| r.trim_end_matches(']').trim()) == Some(table)).map(|i| i + 1)
+}
+
+/// The line (1-based) where `key` is set inside `[table]`, if this text sets it.
+fn key_line(text: &str, table: &str, key: &str) -> Option<usize> {
     let mut current = String::new();
-    let mut header = None;
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
         if let Some(rest) = line.strip_prefix('[') {
             current = rest.trim_end_matches(']').trim().to_string();
-            if current == table {
-                header = Some(i + 1);
-            }
             continue;
         }
-        if current == table {
-            if let Some(k) = key {
-                let name = line.split('=').next().unwrap_or("").trim().trim_matches('"');
-                if line.contains('=') && name == k {
-                    return Some(i + 1);
-                }
-            }
+        let name = line.split('=').next().unwrap_or("").trim().trim_matches('"');
+        if current == table && line.contains('=') && name == key {
+            return Some(i + 1);
         }
     }
-    header
+    None
 }
 
 /// A validation problem: which table and key, and what is wrong.
@@ -254,12 +262,84 @@ pub fn describe(path: &Path, text: &str, p: &Problem) -> String {
     format!("{}{at}: {key}: {}", path.display(), p.message)
 }
 
+/// A config file and the chain of files it `extends`, the file itself first.
+#[derive(Clone, Debug)]
+pub struct Sources(pub Vec<(PathBuf, String)>);
+
+/// How many files a chain of `extends` may hold (a cycle is an error before that).
+const MAX_EXTENDS: usize = 8;
+
+impl Sources {
+    pub fn read(path: &Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("reading {}: {e}", path.display()))?;
+        Self::from_text(path, text)
+    }
+
+    /// `text` is the file at `path`; the files it extends are read from disk.
+    pub fn from_text(path: &Path, text: String) -> Result<Self, String> {
+        let mut chain = vec![(path.to_path_buf(), text)];
+        loop {
+            let (p, t) = chain.last().expect("the chain holds the file itself");
+            // each file alone is a valid config (every table and key has a default), so the toml
+            // crate's own errors (unknown key, wrong type) name the file and line it is in
+            let cfg: TrainConfig = toml::from_str(t).map_err(|e| format!("{}: {e}", p.display()))?;
+            let Some(base) = cfg.extends else { return Ok(Self(chain)) };
+            let next = p.parent().unwrap_or(Path::new(".")).join(&base);
+            if chain.iter().any(|(q, _)| q == &next) || chain.len() >= MAX_EXTENDS {
+                let line = line_of(t, "", Some("extends")).map(|l| format!(", line {l}")).unwrap_or_default();
+                return Err(format!("{}{line}: extends: {base} makes a cycle or a chain of more than {MAX_EXTENDS} files", p.display()));
+            }
+            let text = std::fs::read_to_string(&next).map_err(|e| format!("{}: extends: reading {}: {e}", p.display(), next.display()))?;
+            chain.push((next, text));
+        }
+    }
+
+    /// The configs merged, the base first: a table's keys replace the base's one by one.
+    fn merged(&self) -> Result<TrainConfig, String> {
+        fn merge(into: &mut toml::Table, from: toml::Table) {
+            for (k, v) in from {
+                match (into.get_mut(&k), v) {
+                    (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+                    (_, v) => {
+                        into.insert(k, v);
+                    }
+                }
+            }
+        }
+        let mut table = toml::Table::new();
+        for (p, t) in self.0.iter().rev() {
+            merge(&mut table, toml::from_str(t).map_err(|e| format!("{}: {e}", p.display()))?);
+        }
+        table.remove("extends");
+        toml::Value::Table(table).try_into().map_err(|e| format!("{}: {e}", self.0[0].0.display()))
+    }
+
+    /// The problem with the file and line where its key was set: the first file of the chain
+    /// that sets it, else the first with its table.
+    pub fn describe(&self, p: &Problem) -> String {
+        let set = |(_, t): &&(PathBuf, String)| p.key.as_deref().is_some_and(|k| key_line(t, &p.table, k).is_some());
+        let has_table = |(_, t): &&(PathBuf, String)| header_line(t, &p.table).is_some();
+        let (path, text) = self.0.iter().find(set).or_else(|| self.0.iter().find(has_table)).unwrap_or(&self.0[0]);
+        describe(path, text, p)
+    }
+}
+
 impl TrainConfig {
+    /// Reads, resolves (`extends`) and checks a config file.
+    pub fn load(path: &Path) -> Result<(Self, Sources), String> {
+        let sources = Sources::read(path)?;
+        Ok((Self::from_sources(&sources)?, sources))
+    }
+
+    /// `text` as the file at `path` (a base it extends is read from disk).
     pub fn parse(path: &Path, text: &str) -> Result<Self, String> {
-        let cfg: TrainConfig = toml::from_str(text).map_err(|e| format!("{}: {e}", path.display()))?;
-        let problems = cfg.problems();
-        if let Some(p) = problems.first() {
-            return Err(describe(path, text, p));
+        Self::from_sources(&Sources::from_text(path, text.to_string())?)
+    }
+
+    fn from_sources(sources: &Sources) -> Result<Self, String> {
+        let cfg = sources.merged()?;
+        if let Some(p) = cfg.problems().first() {
+            return Err(sources.describe(p));
         }
         Ok(cfg)
     }
@@ -362,6 +442,36 @@ mod tests {
         let err =
             TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nfinetune_env_steps = 5\n").unwrap_err();
         assert!(err.contains("finetune_env_steps") && err.contains("line 4"), "{err}");
+    }
+
+    #[test]
+    fn a_variant_extends_its_base_key_by_key() {
+        let dir = std::env::temp_dir().join(format!("grasparl_extends_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let base = "[run]\nbatch = 64\nunroll = 8\n\n[env]\nreward = \"ogar\"\ncollision_check = true\n";
+        std::fs::write(dir.join("base.toml"), base).unwrap();
+        let variant = dir.join("variant.toml");
+        let cfg = TrainConfig::parse(&variant, "extends = \"base.toml\"\n[run]\nunroll = 4\n[env]\nreward = \"vanilla\"\n").unwrap();
+        assert_eq!((cfg.run.batch, cfg.run.unroll), (64, 4));
+        assert_eq!(cfg.env.get("reward").and_then(|v| v.as_str()), Some("vanilla"));
+        assert_eq!(cfg.env.get("collision_check").and_then(|v| v.as_bool()), Some(true));
+        assert!(cfg.extends.is_none() && !toml::to_string(&cfg).unwrap().contains("extends"));
+        // a range error names the file and line that set the key: the variant's, else the base's
+        let err = TrainConfig::parse(&variant, "extends = \"base.toml\"\n[run]\nunroll = 0\n").unwrap_err();
+        assert!(err.contains("variant.toml, line 3") && err.contains("run.unroll"), "{err}");
+        std::fs::write(dir.join("bad_base.toml"), "[run]\nbatch = 0\n").unwrap();
+        let err = TrainConfig::parse(&variant, "extends = \"bad_base.toml\"\n[run]\nunroll = 4\n").unwrap_err();
+        assert!(err.contains("bad_base.toml, line 2") && err.contains("run.batch"), "{err}");
+        // an unknown key in the base, a missing base and a cycle are errors naming the file
+        std::fs::write(dir.join("typo.toml"), "[pool]\ncapacty = 3\n").unwrap();
+        let err = TrainConfig::parse(&variant, "extends = \"typo.toml\"\n").unwrap_err();
+        assert!(err.contains("typo.toml") && err.contains("capacty"), "{err}");
+        let err = TrainConfig::parse(&variant, "extends = \"missing.toml\"\n").unwrap_err();
+        assert!(err.contains("variant.toml") && err.contains("missing.toml"), "{err}");
+        std::fs::write(dir.join("loop.toml"), "extends = \"loop.toml\"\n").unwrap();
+        let err = TrainConfig::load(&dir.join("loop.toml")).unwrap_err();
+        assert!(err.contains("cycle") && err.contains("line 1"), "{err}");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
