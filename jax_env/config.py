@@ -90,7 +90,12 @@ class EnvConfig:
     # jaw beside or against the object; hand, arm and a closed gripper's pads are still charged,
     # and reported collisions stay SPEC's either way. With it all three seeds learnt the drill,
     # which SPEC's rule missed in two of three (docs/results/cpu_s14).
+    # "gentle_pads": as "open_pads", but an open jaw's pads are charged while the object slides on
+    # the plate (faster than pad_slide_max relative to the plate's surface under it): touching is
+    # free, shoving is not. open_pads robots knocked twice as many objects off at speed ratios
+    # above 0.5 as SPEC's rule (docs/results/cpu_s15).
     collision_rule: str = "any"
+    pad_slide_max: float = 0.03       # m/s
     p_time: float = -0.005
     d_safe: float = 0.2
     lift_height: float = 0.05         # m above the object's initial height counts as success
@@ -124,8 +129,11 @@ class EnvConfig:
             raise ValueError(f"env.r_box_mode must be 'always' or 'open_or_holding', got {self.r_box_mode!r}")
         if self.r_box_region not in ("obb", "parts"):
             raise ValueError(f"env.r_box_region must be 'obb' or 'parts', got {self.r_box_region!r}")
-        if self.collision_rule not in ("any", "open_pads"):
-            raise ValueError(f"env.collision_rule must be 'any' or 'open_pads', got {self.collision_rule!r}")
+        if self.collision_rule not in ("any", "open_pads", "gentle_pads"):
+            raise ValueError("env.collision_rule must be 'any', 'open_pads' or 'gentle_pads', "
+                             f"got {self.collision_rule!r}")
+        if not self.pad_slide_max > 0:
+            raise ValueError("env.pad_slide_max must be positive")
         if self.grasp_settle_steps < 0:
             raise ValueError("env.grasp_settle_steps must be 0 or more")
         if self.robot_action not in ("target", "velocity"):

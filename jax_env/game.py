@@ -267,8 +267,9 @@ def observe(st: Statics, qpos: jax.Array, obj_id: jax.Array) -> tuple[jax.Array,
 
 # ----------------------------------------------------------------------------- rewards
 def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_any: jax.Array,
-            c_last: jax.Array, plate_top: float) -> dict:
-    """OGAR / vanilla robot reward, the mover's reward, and the termination events."""
+            c_last: jax.Array, plate_top: float, slide: jax.Array | float = 0.0) -> dict:
+    """OGAR / vanilla robot reward, the mover's reward, and the termination events. `slide`: the
+    object's horizontal speed relative to the plate's surface under it (`slide_speed`)."""
     tcp, opos = geo["tcp"], geo["opos"]
     top = jnp.max(geo["kp"][:, 2])
     d12 = jnp.sqrt((tcp[0] - opos[0]) ** 2 + (tcp[1] - opos[1]) ** 2 + (tcp[2] - top) ** 2)
@@ -298,6 +299,8 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
             charged = collided
             if cfg.collision_rule == "open_pads":  # an open jaw's pads may touch while it explores
                 charged = charged & (closed | links)
+            elif cfg.collision_rule == "gentle_pads":  # ... but not shove the object along the plate
+                charged = charged & (closed | links | (slide > cfg.pad_slide_max))
             shaped = shaped + jnp.where(charged, cfg.p_coll, 0.0)
     else:
         shaped = p_dis
@@ -310,6 +313,17 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
                 in_box=in_box, d12=d12)
 
 
+def slide_speed(lay: Layout, qpos: jax.Array, qvel: jax.Array) -> jax.Array:
+    """The object's horizontal speed relative to the plate's surface point under it (the plate's
+    x / y slide velocity plus its yaw rate crossed with the object's offset from the plate's
+    centre): about zero while the object rides the plate, large while something shoves it."""
+    xy, _ = plate_pose(qpos, lay)
+    v = qvel[lay.plate_v]
+    r = qpos[lay.obj_pos][:2] - xy
+    surface = v[:2] + v[2] * jnp.array([-r[1], r[0]])
+    return jnp.linalg.norm(qvel[lay.obj_v][:2] - surface)
+
+
 def advance(st: Statics, g: Game, qpos: jax.Array, qvel: jax.Array, c_any: jax.Array,
             c_last: jax.Array) -> Game:
     """After physics: observations, rewards, termination; t + 1.
@@ -320,7 +334,8 @@ def advance(st: Statics, g: Game, qpos: jax.Array, qvel: jax.Array, c_any: jax.A
     ok = jnp.all(jnp.isfinite(qpos)) & jnp.all(jnp.isfinite(qvel)) & (jnp.max(jnp.abs(qvel)) < MAX_QVEL)
     qpos, qvel = jnp.where(ok, qpos, g.qpos), jnp.where(ok, qvel, 0.0)
     obs_r, obs_m, geo = observe(st, qpos, g.obj_id)
-    r = rewards(st.cfg, geo, g.obj_z0, g.closed_for, c_any, c_last, st.layout.plate_top)
+    r = rewards(st.cfg, geo, g.obj_z0, g.closed_for, c_any, c_last, st.layout.plate_top,
+                slide_speed(st.layout, qpos, qvel))
     t = g.t + 1
     success = r["success"] & ok
     terminated = success | (r["fell"] & ok)

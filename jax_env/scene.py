@@ -34,6 +34,7 @@ class Layout:
     obj_pos = slice(12, 15)
     obj_quat = slice(15, 19)
     plate_v = slice(9, 12)
+    obj_v = slice(12, 15)             # the free joint's linear velocity (world frame)
     arm_u = slice(0, 7)
     finger_u = slice(7, 9)
     plate_u = slice(9, 12)

@@ -145,6 +145,35 @@ def test_collision_rule_open_pads_frees_an_open_jaws_pads_only():
         EnvConfig.from_dict({"collision_rule": "never"})
 
 
+def test_collision_rule_gentle_pads_charges_open_pads_that_shove():
+    free, gentle = (EnvConfig.from_dict({"collision_rule": r}) for r in ("open_pads", "gentle_pads"))
+    geo = _geo([0.4, 0.02, 0.09], [0.4, 0.0, 0.07])
+    one_pad = NO_CONTACT.at[0].set(True)
+    hand = one_pad.at[2].set(True)
+    still, shoved = 0.5 * gentle.pad_slide_max, 2.0 * gentle.pad_slide_max
+    for touch, slide, charged in ((one_pad, still, False), (one_pad, shoved, True), (hand, still, True)):
+        a = game.rewards(free, geo, 0.07, 0, touch, touch, TOP, slide)
+        b = game.rewards(gentle, geo, 0.07, 0, touch, touch, TOP, slide)
+        # open_pads charges the hand only; gentle_pads also pads that make the object slide
+        want = float(a["r1"]) + (gentle.p_coll if charged and touch is one_pad else 0.0)
+        assert float(b["r1"]) == pytest.approx(want, abs=1e-6), (slide, charged)
+    with pytest.raises(ValueError, match="pad_slide_max"):
+        EnvConfig.from_dict({"pad_slide_max": 0.0})
+
+
+def test_slide_speed_is_zero_for_an_object_riding_a_turning_plate():
+    lay = Layout(nq=19, nv=18, nu=12)
+    qpos = jnp.zeros(19).at[lay.obj_pos].set(jnp.array([0.5, 0.1, 0.07]))
+    xy, _ = game.plate_pose(qpos, lay)
+    r = jnp.array([0.5, 0.1]) - xy
+    w, vp = 0.8, jnp.array([0.1, -0.05])
+    qvel = jnp.zeros(18).at[lay.plate_v].set(jnp.array([vp[0], vp[1], w]))
+    riding = qvel.at[lay.obj_v].set(jnp.array([vp[0] - w * r[1], vp[1] + w * r[0], 0.0]))
+    assert float(game.slide_speed(lay, qpos, riding)) == pytest.approx(0.0, abs=1e-6)
+    pushed = riding.at[lay.obj_v.start].add(0.2)
+    assert float(game.slide_speed(lay, qpos, pushed)) == pytest.approx(0.2, abs=1e-6)
+
+
 def test_success_fall_and_vanilla():
     cfg = EnvConfig()
     lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
