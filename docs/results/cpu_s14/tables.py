@@ -54,3 +54,11 @@ print("| speed ratio <= | " + " | ".join(f"{float(h):g}" for h in his) + " |")
 print("| --- |" + " ---: |" * len(his))
 for m in methods:
     print(f"| {m} | " + " | ".join(sr([r for r in by[m] if r["speed_hi"] == h]).split(" ")[0][:4] for h in his) + " |")
+print()
+# since session 16: how the episodes end, in and above the training speed range
+print("| method | fell off, speed <= 0.5 | fell off, > 0.5 | with a collision, <= 0.5 | with a collision, > 0.5 |")
+print("| --- | ---: | ---: | ---: | ---: |")
+for m in methods:
+    parts = [[r for r in by[m] if (float(r["speed_hi"]) <= 0.5 + 1e-9) == low] for low in (True, False)]
+    frac = lambda sel, col: f"{sum(r[col] == 'true' for r in sel) / max(len(sel), 1):.3f}"
+    print(f"| {m} | {frac(parts[0], 'fell')} | {frac(parts[1], 'fell')} | {frac(parts[0], 'collided')} | {frac(parts[1], 'collided')} |")

@@ -15,6 +15,7 @@ RUNS = {
     "OGAR parts seed 2 (s13)": "docs/results/cpu_s13/grasparl_seed2_parts/metrics.jsonl.gz",
     "no_cc seed 2 (s13)": "docs/results/cpu_s13/no_cc_seed2/metrics.jsonl.gz",
     "OGAR open_pads seeds 0/1/2 (s14)": "docs/results/cpu_s14/grasparl_open_pads/metrics.jsonl.gz",
+    "OGAR gentle_pads seeds 0/1/2 (s16)": "docs/results/cpu_s16/grasparl_gentle_pads_3m/metrics.jsonl.gz",
     "vanilla RL seed 2 (s12)": "docs/results/cpu_s12/vanilla_rl_seed2/metrics.jsonl.gz",
     "vanilla RL seeds 0/1/2 (s15)": "docs/results/cpu_s15/vanilla_rl_3m/metrics.jsonl.gz",
 }
