@@ -227,8 +227,13 @@ pub fn line_of(text: &str, table: &str, key: Option<&str>) -> Option<usize> {
     key.and_then(|k| key_line(text, table, k)).or_else(|| header_line(text, table))
 }
 
+/// The table a `[header]` line opens, if the line is one.
+fn header_of(line: &str) -> Option<&str> {
+    line.trim().strip_prefix('[').map(|r| r.trim_end_matches(']').trim())
+}
+
 fn header_line(text: &str, table: &str) -> Option<usize> {
-    text.lines().position(|l| l.trim().strip_prefix('[').map(|r| r.trim_end_matches(']').trim()) == Some(table)).map(|i| i + 1)
+    text.lines().position(|l| header_of(l) == Some(table)).map(|i| i + 1)
 }
 
 /// The line (1-based) where `key` is set inside `[table]`, if this text sets it.
@@ -236,8 +241,8 @@ fn key_line(text: &str, table: &str, key: &str) -> Option<usize> {
     let mut current = String::new();
     for (i, raw) in text.lines().enumerate() {
         let line = raw.trim();
-        if let Some(rest) = line.strip_prefix('[') {
-            current = rest.trim_end_matches(']').trim().to_string();
+        if let Some(name) = header_of(line) {
+            current = name.to_string();
             continue;
         }
         let name = line.split('=').next().unwrap_or("").trim().trim_matches('"');
@@ -287,9 +292,13 @@ impl Sources {
             let next = p.parent().unwrap_or(Path::new(".")).join(&base);
             if chain.iter().any(|(q, _)| q == &next) || chain.len() >= MAX_EXTENDS {
                 let line = line_of(t, "", Some("extends")).map(|l| format!(", line {l}")).unwrap_or_default();
-                return Err(format!("{}{line}: extends: {base} makes a cycle or a chain of more than {MAX_EXTENDS} files", p.display()));
+                return Err(format!(
+                    "{}{line}: extends: {base} makes a cycle or a chain of more than {MAX_EXTENDS} files",
+                    p.display()
+                ));
             }
-            let text = std::fs::read_to_string(&next).map_err(|e| format!("{}: extends: reading {}: {e}", p.display(), next.display()))?;
+            let text = std::fs::read_to_string(&next)
+                .map_err(|e| format!("{}: extends: reading {}: {e}", p.display(), next.display()))?;
             chain.push((next, text));
         }
     }
@@ -451,7 +460,9 @@ mod tests {
         let base = "[run]\nbatch = 64\nunroll = 8\n\n[env]\nreward = \"ogar\"\ncollision_check = true\n";
         std::fs::write(dir.join("base.toml"), base).unwrap();
         let variant = dir.join("variant.toml");
-        let cfg = TrainConfig::parse(&variant, "extends = \"base.toml\"\n[run]\nunroll = 4\n[env]\nreward = \"vanilla\"\n").unwrap();
+        let cfg =
+            TrainConfig::parse(&variant, "extends = \"base.toml\"\n[run]\nunroll = 4\n[env]\nreward = \"vanilla\"\n")
+                .unwrap();
         assert_eq!((cfg.run.batch, cfg.run.unroll), (64, 4));
         assert_eq!(cfg.env.get("reward").and_then(|v| v.as_str()), Some("vanilla"));
         assert_eq!(cfg.env.get("collision_check").and_then(|v| v.as_bool()), Some(true));
