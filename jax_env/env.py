@@ -36,12 +36,20 @@ class State:
     final_t: jax.Array       # episode length at the last step (meaningful where done)
 
 
+HOME_IK_ITERATIONS = 60
+
+
 def home_posture(ch: scene.Chain, cfg: EnvConfig) -> np.ndarray:
-    """Joint angles that put the TCP at `cfg.home_tcp`, pointing down (IK from the nominal pose)."""
+    """Joint angles that put the TCP at `cfg.home_tcp`, pointing down (IK from the nominal pose).
+    One IK iteration is jitted and applied 60 times: run op by op, the 60 iterations took 10 s
+    of every environment's construction on 2 CPU cores (every CLI command and test paid it)."""
     st = game.Statics(half=jnp.zeros((1, 3)), q_home=jnp.asarray(scene.Q_HOME), part_pos=jnp.zeros((1, 3, 3)),
                       part_half=-jnp.ones((1, 3, 3)), chain=ch, layout=None,
-                      cfg=cfg.__class__(**{**cfg.__dict__, "ik_iterations": 60}))
-    q = game.ik(st, jnp.asarray(scene.Q_HOME), jnp.asarray(cfg.home_tcp), jnp.asarray(0.0))
+                      cfg=cfg.__class__(**{**cfg.__dict__, "ik_iterations": 1}))
+    one = jax.jit(lambda q: game.ik(st, q, jnp.asarray(cfg.home_tcp), jnp.asarray(0.0)))
+    q = jnp.asarray(scene.Q_HOME)
+    for _ in range(HOME_IK_ITERATIONS):
+        q = one(q)
     return np.asarray(q)
 
 

@@ -16,7 +16,7 @@ from flax import struct
 
 from . import movers
 from .config import EnvConfig
-from .scene import CONTACT_SENSORS, Chain, Layout, PLATE_BASE, quat_to_mat, rot_z
+from .scene import CONTACT_SENSORS, Chain, Layout, PLATE_BASE, chain_frames, quat_to_mat, rot_z
 
 OBS_ROBOT = 37   # tcp pos (3) + rot6d (6) + 9 keypoints in the TCP frame (27) + jaw opening (1)
 OBS_MOVER = 40   # tcp pose in the plate frame (9) + 9 keypoints in the plate frame (27) + plate pose (4)
@@ -88,17 +88,7 @@ class Game:
 # ----------------------------------------------------------------------------- kinematics
 def fk_jac(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, jax.Array]:
     """TCP position, rotation and the 6x7 geometric Jacobian [linear; angular]."""
-    fixed = quat_to_mat(jnp.asarray(ch.quat))
-    R = jnp.eye(3)
-    p = jnp.zeros(3)
-    axes, origins = [], []
-    for k in range(8):
-        p = p + R @ ch.pos[k]
-        R = R @ fixed[k]
-        if k < 7:
-            axes.append(R[:, 2]); origins.append(p)
-            R = R @ rot_z(q[k])
-    tcp = p + R @ ch.tcp
+    tcp, R, axes, origins = chain_frames(ch, q)
     z = jnp.stack(axes, 1)
     o = jnp.stack(origins, 1)
     jp = jnp.cross(z.T, (tcp[:, None] - o).T).T
@@ -133,8 +123,8 @@ def ik(st: Statics, q0: jax.Array, p_des: jax.Array, yaw_des: jax.Array) -> jax.
     R_des = rot_z(yaw_des) @ R_DOWN
     lam2 = cfg.ik_damping ** 2
     margin = 0.02
-    q = q0
-    for _ in range(cfg.ik_iterations):
+
+    def iteration(_, q):
         p, R, J = fk_jac(ch, q)
         e_rot = 0.5 * (jnp.cross(R[:, 0], R_des[:, 0]) + jnp.cross(R[:, 1], R_des[:, 1])
                        + jnp.cross(R[:, 2], R_des[:, 2]))
@@ -144,8 +134,11 @@ def ik(st: Statics, q0: jax.Array, p_des: jax.Array, yaw_des: jax.Array) -> jax.
         # dq = J+ e + (I - J+ J) pull, with J+ = J^T A^-1: two right-hand sides of one 6x6 solve
         y = spd_solve(A, jnp.stack([e, J @ pull], 1))
         dq = J.T @ y[:, 0] + pull - J.T @ y[:, 1]
-        q = jnp.clip(q + dq, ch.q_low + margin, ch.q_high - margin)
-    return q
+        return jnp.clip(q + dq, ch.q_low + margin, ch.q_high - margin)
+
+    # traced once and unrolled: a Python loop traced every iteration again (tracing is most of
+    # the environment's compile time on CPU)
+    return jax.lax.fori_loop(0, cfg.ik_iterations, iteration, q0, unroll=True)
 
 
 # ----------------------------------------------------------------------------- geometry

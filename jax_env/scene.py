@@ -10,6 +10,7 @@ from __future__ import annotations
 import dataclasses
 import functools
 import pathlib
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -98,14 +99,40 @@ def rot_z(a: jax.Array) -> jax.Array:
                       jnp.stack([z, z, o], -1)], -2)
 
 
-def fk(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array]:
-    """Tool-centre-point position and rotation matrix for arm joints q [7]."""
-    R = jnp.eye(3)
-    p = jnp.zeros(3)
-    fixed = quat_to_mat(jnp.asarray(ch.quat))
+def _turn_z(R: Any, a: jax.Array) -> jax.Array:
+    """R @ rot_z(a), as two columns' rotation."""
+    c, s = jnp.cos(a), jnp.sin(a)
+    return jnp.stack([R[:, 0] * c + R[:, 1] * s, R[:, 1] * c - R[:, 0] * s, jnp.broadcast_to(R[:, 2], (3,))], 1)
+
+
+def chain_frames(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, list, list]:
+    """TCP position and rotation for arm joints q [7], with each joint's world axis and origin.
+    The chain's fixed transforms are numpy constants, folded before the first joint: tracing
+    costs per traced op, and this runs many times in every environment step (IK iterations,
+    observations), so the walk keeps to the ops that depend on q."""
+    fixed = _quat_to_mat_np(ch.quat)
+    R: Any = np.eye(3)
+    p: Any = np.zeros(3)
+    axes, origins = [], []
     for k in range(8):  # unrolled at trace time: 8 fixed transforms
         p = p + R @ ch.pos[k]
         R = R @ fixed[k]
         if k < 7:
-            R = R @ rot_z(q[k])
-    return p + R @ ch.tcp, R
+            axes.append(R[:, 2]); origins.append(p)
+            R = _turn_z(R, q[k])
+    return p + R @ ch.tcp, R, axes, origins
+
+
+def _quat_to_mat_np(q: np.ndarray) -> np.ndarray:
+    w, x, y, z = (q / np.linalg.norm(q, axis=-1, keepdims=True)).T
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+    ], -2)
+
+
+def fk(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array]:
+    """Tool-centre-point position and rotation matrix for arm joints q [7]."""
+    tcp, R, _, _ = chain_frames(ch, q)
+    return tcp, R

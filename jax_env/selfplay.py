@@ -223,10 +223,22 @@ def _eval_book(acc: tuple, g: Any, final_t: jax.Array) -> tuple[jax.Array, tuple
                   coll | (live & g.collided), fell | (first & g.fell))
 
 
-def _eval_step(env: Env, robot: learner.LearnerState, c: tuple, k: jax.Array,
-               reading: EnvConfig | None) -> tuple:
+def _eval_act_seeds(env: Env, reading: EnvConfig | None, robots: learner.LearnerState, seeds: int,
+                    rc: Any, gm: Any, done_prev: jax.Array, k: jax.Array) -> tuple[Any, jax.Array]:
+    """`_eval_act` for `seeds` policies (leading axis of `robots`) on a batch laid out slot-major
+    (entry `i * seeds + s` is slot i under seed s's policy): only the small policy step is
+    vmapped over seeds, the environment steps the flat batch."""
+    split = lambda x: x.reshape((-1, seeds) + x.shape[1:])
+    merge = lambda x: x.reshape((-1,) + x.shape[2:])
+    rc, ro = jax.vmap(lambda r, c, o, d: learner.act(r, c, o, d, k, deterministic=True),
+                      in_axes=(0, 1, 1, 1), out_axes=1)(robots, jax.tree.map(split, rc), split(gm.obs_robot),
+                                                        split(done_prev))
+    return jax.tree.map(merge, rc), env.robot_action(gm, merge(ro["action"]), reading)
+
+
+def _eval_step(env: Env, act: Any, c: tuple, k: jax.Array) -> tuple:
     s, rc, done_prev, *acc = c
-    rc, a = _eval_act(env, reading, robot, rc, s.game, done_prev, k)
+    rc, a = act(rc, s.game, done_prev, k)
     s = env._step_mjx(s, a, None, scripted=True)
     done, acc = _eval_book(tuple(acc), s.game, s.final_t)
     return (s, rc, done, *acc)
@@ -242,22 +254,37 @@ def stepwise_eval_fns(env: Env, reading: EnvConfig | None) -> tuple[Any, Any]:
 
 
 def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, steps: int,
-             reading: EnvConfig | None = None) -> dict[str, jax.Array]:
+             reading: EnvConfig | None = None, seeds: int | None = None) -> dict[str, jax.Array]:
     """The first episode of every slot with the deterministic robot policy against the slots'
     scripted movers: success, length, collision and fall-off per slot. `reading`: the policy's
-    action reading when it is not the environment's (EnvConfig.with_action_reading).
+    action reading when it is not the environment's (EnvConfig.with_action_reading). `seeds`:
+    `robot` holds that many policies (leading axis), each plays every slot, and each result has
+    a leading seed axis (MJX only).
 
-    On MJX the whole evaluation is one `lax.scan` (jit it with `steps` static); on the native
-    CPU backend the physics is C code outside JAX, so the steps run as a Python loop of jitted
-    policy steps, native physics steps and jitted bookkeeping, ending early once every slot has
-    finished."""
+    On MJX the whole evaluation is one `lax.scan` (jit it with `steps` and `seeds` static); on
+    the native CPU backend the physics is C code outside JAX, so the steps run as a Python loop
+    of jitted policy steps, native physics steps and jitted bookkeeping, ending early once every
+    slot has finished."""
+    n = s.game.t.shape[0]
+    if seeds is not None:
+        if env.backend.name != "mjx":
+            raise ValueError("evaluate(seeds=...) runs on the MJX backend; loop over the seeds on the native one")
+        # Every seed's copy of the slots in one flat batch, slot-major so that slots sharded over
+        # devices stay contiguous. vmapping the whole scan over seeds instead made JAX batch the
+        # traced MJX step again (twice, to a fixed point of the carry): 79 s of tracing against
+        # about 30 s on 2 CPU cores.
+        s = jax.tree.map(lambda x: jnp.repeat(x, seeds, axis=0), s)
     B = s.game.t.shape[0]
     carry0 = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], B)
     f = jnp.zeros(B, bool)
     init = (s, carry0, jnp.ones(B, bool), f, f, jnp.zeros(B, jnp.int32), f, f)
     keys = jax.random.split(key, steps)
     if env.backend.name == "mjx":
-        c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, robot, c, k, reading), ()), init, keys)
+        if seeds is None:
+            act = functools.partial(_eval_act, env, reading, robot)
+        else:
+            act = functools.partial(_eval_act_seeds, env, reading, robot, seeds)
+        c, _ = jax.lax.scan(lambda c, k: (_eval_step(env, act, c, k), ()), init, keys)
         acc = c[3:]
     else:
         act, book = stepwise_eval_fns(env, reading)
@@ -270,5 +297,8 @@ def evaluate(env: Env, robot: learner.LearnerState, s: State, key: jax.Array, st
             if bool(acc[0].all()):
                 break
     finished, success, length, coll, fell = acc
-    return {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
-            "collided": coll, "fell": fell}
+    out = {"finished": finished, "success": success, "length": jnp.where(finished, length, steps),
+           "collided": coll, "fell": fell}
+    if seeds is not None:
+        out = {k: v.reshape(n, seeds).T for k, v in out.items()}
+    return out

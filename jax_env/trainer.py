@@ -368,7 +368,7 @@ class Trainer:
     # ------------------------------------------------------------------ evaluation
     def _evaluate_all(self, robot, cells, key, steps: int):
         s = self.env.reset(key, cells=cells)
-        return jax.vmap(lambda r: selfplay.evaluate(self.env, r, s, jax.random.fold_in(key, 7), steps))(robot)
+        return selfplay.evaluate(self.env, robot, s, jax.random.fold_in(key, 7), steps, seeds=self.seeds)
 
     def evaluate(self, maps: Sequence[Map] | None, objects_: Sequence[int], patterns: Sequence[int],
                  ratio_lo: Sequence[float], ratio_hi: Sequence[float], seed: int) -> str:

@@ -78,3 +78,28 @@ def test_native_rollout_matches_the_mjx_rollout():
         np.testing.assert_array_equal(np.asarray(a.truncated), np.asarray(b.truncated))
         np.testing.assert_allclose(np.asarray(a.reward), np.asarray(b.reward), atol=5e-3)
     assert int(s_j["episodes"]) == int(s_n["episodes"]) == B
+
+
+def test_the_seed_flat_evaluation_gives_each_slot_its_own_seeds_policy(native_env):
+    """evaluate(seeds=S) steps S copies of the slots as one flat batch, slot-major (entry i*S + s
+    is slot i under seed s): each entry's action and carry are those of its own seed's policy."""
+    cfg = LearnerConfig(network="lstm", hidden=(16,), lstm_units=8)
+    S, n = 2, 3
+    stacked = jax.vmap(lambda k: learner.init(k, cfg, 37, 5))(jax.random.split(jax.random.key(10), S))
+    robots = [jax.tree.map(lambda x, i=i: x[i], stacked) for i in range(S)]
+    s = native_env.reset(jax.random.key(4), batch=n)
+    flat = jax.tree.map(lambda x: jnp.repeat(x, S, axis=0), s.game)
+    rc = learner.init_carry(cfg, 37, n * S)
+    rc = jax.tree.map(lambda x: x + jax.random.normal(jax.random.key(5), x.shape), rc)  # a carry mid-episode
+    done = jnp.zeros(n * S, bool)
+    k = jax.random.key(6)
+    rc_flat, a_flat = selfplay._eval_act_seeds(native_env, None, stacked, S, rc, flat, done, k)
+    for i in range(S):
+        idx = jnp.arange(n) * S + i
+        rc_i, a_i = selfplay._eval_act(native_env, None, robots[i], jax.tree.map(lambda x: x[idx], rc), s.game,
+                                       done[idx], k)
+        np.testing.assert_allclose(np.asarray(a_flat)[idx], np.asarray(a_i), rtol=1e-5, atol=1e-6)
+        for x, y in zip(jax.tree.leaves(rc_flat), jax.tree.leaves(rc_i)):
+            np.testing.assert_allclose(np.asarray(x)[idx], np.asarray(y), rtol=1e-5, atol=1e-6)
+    # two seeds' policies differ, so a mixed-up layout could not pass
+    assert not np.allclose(np.asarray(a_flat)[0::S], np.asarray(a_flat)[1::S])
