@@ -81,14 +81,15 @@ def chain(model: mujoco.MjModel) -> Chain:
                  tcp=model.site("tcp").pos.copy(), q_low=rng[:, 0].copy(), q_high=rng[:, 1].copy())
 
 
-def quat_to_mat(q: jax.Array) -> jax.Array:
+def quat_to_mat(q: jax.Array, xp: Any = jnp) -> jax.Array:
+    """Rotation matrices of quaternions [..., 4] (w, x, y, z); `xp=np` for numpy constants."""
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
-    n = jnp.sqrt(w * w + x * x + y * y + z * z)
+    n = xp.sqrt(w * w + x * x + y * y + z * z)
     w, x, y, z = w / n, x / n, y / n, z / n
-    return jnp.stack([
-        jnp.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        jnp.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        jnp.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
+    return xp.stack([
+        xp.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
+        xp.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
+        xp.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
     ], -2)
 
 
@@ -102,7 +103,7 @@ def rot_z(a: jax.Array) -> jax.Array:
 def _turn_z(R: Any, a: jax.Array) -> jax.Array:
     """R @ rot_z(a), as two columns' rotation."""
     c, s = jnp.cos(a), jnp.sin(a)
-    return jnp.stack([R[:, 0] * c + R[:, 1] * s, R[:, 1] * c - R[:, 0] * s, jnp.broadcast_to(R[:, 2], (3,))], 1)
+    return jnp.stack([R[:, 0] * c + R[:, 1] * s, R[:, 1] * c - R[:, 0] * s, R[:, 2]], 1)
 
 
 def chain_frames(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, list, list]:
@@ -110,7 +111,7 @@ def chain_frames(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, list, l
     The chain's fixed transforms are numpy constants, folded before the first joint: tracing
     costs per traced op, and this runs many times in every environment step (IK iterations,
     observations), so the walk keeps to the ops that depend on q."""
-    fixed = _quat_to_mat_np(ch.quat)
+    fixed = quat_to_mat(np.asarray(ch.quat, np.float64), np)
     R: Any = np.eye(3)
     p: Any = np.zeros(3)
     axes, origins = [], []
@@ -121,15 +122,6 @@ def chain_frames(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array, list, l
             axes.append(R[:, 2]); origins.append(p)
             R = _turn_z(R, q[k])
     return p + R @ ch.tcp, R, axes, origins
-
-
-def _quat_to_mat_np(q: np.ndarray) -> np.ndarray:
-    w, x, y, z = (q / np.linalg.norm(q, axis=-1, keepdims=True)).T
-    return np.stack([
-        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)], -1),
-        np.stack([2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)], -1),
-        np.stack([2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)], -1),
-    ], -2)
 
 
 def fk(ch: Chain, q: jax.Array) -> tuple[jax.Array, jax.Array]:

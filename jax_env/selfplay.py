@@ -230,10 +230,10 @@ def _eval_act_seeds(env: Env, reading: EnvConfig | None, robots: learner.Learner
     vmapped over seeds, the environment steps the flat batch."""
     split = lambda x: x.reshape((-1, seeds) + x.shape[1:])
     merge = lambda x: x.reshape((-1,) + x.shape[2:])
-    rc, ro = jax.vmap(lambda r, c, o, d: learner.act(r, c, o, d, k, deterministic=True),
-                      in_axes=(0, 1, 1, 1), out_axes=1)(robots, jax.tree.map(split, rc), split(gm.obs_robot),
-                                                        split(done_prev))
-    return jax.tree.map(merge, rc), env.robot_action(gm, merge(ro["action"]), reading)
+    one = lambda r, c, g, d: _eval_act(env, reading, r, c, g, d, k)
+    rc, a = jax.vmap(one, in_axes=(0, 1, 1, 1), out_axes=1)(
+        robots, jax.tree.map(split, rc), jax.tree.map(split, gm), split(done_prev))
+    return jax.tree.map(merge, rc), merge(a)
 
 
 def _eval_step(env: Env, act: Any, c: tuple, k: jax.Array) -> tuple:
