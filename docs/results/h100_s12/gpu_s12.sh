@@ -3,7 +3,7 @@
 # three training seeds per RL method (issue 5), and the env step at 6 / 8 against 3 / 5 (issue 2).
 # Since session 15 it also evaluates session 14's grasparl_open_pads seeds.
 # Resumable: each call continues where the last stopped (runs/s12 on a warm machine, else
-# .carry/s12.tgz brought back from the previous call). usage: LIM=570 PHASE=1|2 bash gpu_s12.sh
+# .carry/s12.tgz brought back from the previous call). usage: LIM=570 PHASE=1|2 [BENCH_FIRST=1] bash gpu_s12.sh
 #   PHASE=1: the baselines' units (base/) and, at the same time, the RL units of
 #            the three training seeds (rl/; seed 2 trained on the CPU earlier in the session)
 #   PHASE=2: main/ (all four methods, three seeds) takes those units as they are, runs what is
@@ -44,6 +44,22 @@ bench_env() {  # file, args...
     && mv runs/s12/$f.tmp runs/s12/$f; cat runs/s12/$f 2>/dev/null | grep -E '"(batch|solver|control_steps_per_s|compile_s)"' | tr -d '\n '; echo
 }
 
+benches() {
+  # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
+  #    evaluation since session 13, before it with BENCH_FIRST=1).
+  [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
+  [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
+  # 4. Training throughput at the default batch (4096) on the new physics.
+  if [ ! -f runs/s12/bench_train.json ] && [ $(left) -gt 200 ]; then
+    timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --batch 4096 --iterations 5 --backend mjx --json \
+      > runs/s12/bench_train.tmp 2> runs/s12/bench_train.log && mv runs/s12/bench_train.tmp runs/s12/bench_train.json
+    tail -3 runs/s12/bench_train.json runs/s12/bench_train.log
+  fi
+}
+# BENCH_FIRST=1 (session 18): the two throughput figures first, so that one call of a scarce
+# machine gives issues 2 and 3 their H100 numbers; the evaluation units follow and resume later
+[ "${BENCH_FIRST:-0}" = 1 ] && benches
+
 if [ "$PHASE" = 1 ]; then
   # 1. The baselines' units (three seeds; their episodes, like every method's, come from the run
   #    seed) and, sharing the GPU with them, the RL units of the three training seeds: the
@@ -71,14 +87,5 @@ if [ "$PHASE" = 2 ]; then
     --policy grasparl=policies/grasparl/robot.safetensors,$H/grasparl.safetensors,$S2/grasparl_seed2.safetensors \
     --policy vanilla_rl=policies/vanilla_rl/robot.safetensors,$H/vanilla_rl.safetensors,$S2/vanilla_rl_seed2.safetensors \
     --seeds 3 || exit 0
-  # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
-  #    evaluation since session 13: device time is scarce, and the evaluation comes first).
-  [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
-  [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
-  # 4. Training throughput at the default batch (4096) on the new physics.
-  if [ ! -f runs/s12/bench_train.json ] && [ $(left) -gt 200 ]; then
-    timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --batch 4096 --iterations 5 --backend mjx --json \
-      > runs/s12/bench_train.tmp 2> runs/s12/bench_train.log && mv runs/s12/bench_train.tmp runs/s12/bench_train.json
-    tail -3 runs/s12/bench_train.json runs/s12/bench_train.log
-  fi
+  benches
 fi
