@@ -48,13 +48,14 @@ benches() {
   # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
   #    evaluation since session 13, before it with BENCH_FIRST=1).
   [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
-  [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
   # 4. Training throughput at the default batch (4096) on the new physics.
   if [ ! -f runs/s12/bench_train.json ] && [ $(left) -gt 200 ]; then
     timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --batch 4096 --iterations 5 --backend mjx --json \
       > runs/s12/bench_train.tmp 2> runs/s12/bench_train.log && mv runs/s12/bench_train.tmp runs/s12/bench_train.json
     tail -3 runs/s12/bench_train.json runs/s12/bench_train.log
   fi
+  # 5. The old solver setting last: a comparison, not a target
+  [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
 }
 # BENCH_FIRST=1 (session 18): the two throughput figures first, so that one call of a scarce
 # machine gives issues 2 and 3 their H100 numbers; the evaluation units follow and resume later
