@@ -44,16 +44,22 @@ bench_env() {  # file, args...
     && mv runs/s12/$f.tmp runs/s12/$f; cat runs/s12/$f 2>/dev/null | grep -E '"(batch|solver|control_steps_per_s|compile_s)"' | tr -d '\n '; echo
 }
 
+bench_train() {  # file, args...
+  local f=$1; shift
+  [ -f runs/s12/$f ] || [ $(left) -lt 200 ] && return 0
+  timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --iterations 5 --backend mjx --json "$@" \
+    > runs/s12/$f.tmp 2> runs/s12/$f.log && mv runs/s12/$f.tmp runs/s12/$f
+  tail -n 3 runs/s12/$f runs/s12/$f.log
+}
+
 benches() {
   # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
   #    evaluation since session 13, before it with BENCH_FIRST=1).
   [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
-  # 4. Training throughput at the default batch (4096) on the new physics.
-  if [ ! -f runs/s12/bench_train.json ] && [ $(left) -gt 200 ]; then
-    timeout $(( $(left) - 30 )) $G bench train --config configs/grasparl.toml --batch 4096 --iterations 5 --backend mjx --json \
-      > runs/s12/bench_train.tmp 2> runs/s12/bench_train.log && mv runs/s12/bench_train.tmp runs/s12/bench_train.json
-    tail -3 runs/s12/bench_train.json runs/s12/bench_train.log
-  fi
+  # 4. Training throughput at the default batch (4096) on the new physics, one seed and the
+  #    protocol's three (vmapped over seeds: 3 x 4096 environments)
+  bench_train bench_train.json --batch 4096
+  bench_train bench_train_seeds3.json --batch 4096 --seeds 3
   # 5. The old solver setting last: a comparison, not a target
   [ $(left) -gt 150 ] && bench_env bench_env_3_5.json --batch 8192 --solver 3,5
 }
