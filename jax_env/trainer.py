@@ -189,7 +189,7 @@ class Trainer:
         self.carry: selfplay.Carry | None = None
         self._iterate = jax.jit(self._iterate_all, static_argnames=("phase",))
         self._evaluate = jax.jit(self._evaluate_all, static_argnames=("steps",))
-        self._learn_j = jax.jit(self._learn, static_argnames=("train_mover",))
+        self._learn_all_j = jax.jit(self._learn_all, static_argnames=("train_mover",))
         self._native: dict[bool, selfplay.NativeRollout] = {}
 
     # ------------------------------------------------------------------ what Rust asks once
@@ -260,24 +260,34 @@ class Trainer:
         return robot, mover, metrics
 
     def _iterate_native(self, keys, gamma_r, gamma_m, lr_r, lr_m):
-        """One iteration on the native backend: per seed, the Python-stepped rollout and the
-        jitted update, with the keys and the update of `_iterate_one`."""
+        """One iteration on the native backend: per seed, the Python-stepped rollout; then one
+        jitted update of every seed at once, with the keys and the update of `_iterate_one`."""
         train_mover = self.phase == "adversarial"
         if train_mover not in self._native:
             self._native[train_mover] = selfplay.NativeRollout(self.env, train_mover)
         roll = self._native[train_mover]
         movers = self._mover_of(self.phase)
-        out = []
+        ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)
+        k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
+        segs = []
         for i in range(self.seeds):
-            k_roll, k_r, k_m = jax.random.split(keys[i], 3)
             robot = learner.set_learning_rate(_index(self.robot, i), lr_r)
             mover = None if movers is None else _index(movers, i)
-            self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll, self.unroll)
-            out.append(self._learn_j(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
-                                     train_mover=train_mover))
-        robot = _stack([o[0] for o in out])
-        mover = None if movers is None else (_stack([o[1] for o in out]) if train_mover else movers)
-        return robot, mover, self.carry, _stack([o[2] for o in out])
+            self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll[i], self.unroll)
+            segs.append((seg_r, seg_m, stats))
+        # the seeds' updates vmapped, as on MJX: one call with batched matrices instead of S
+        # small ones (3 seeds x 256 on 2 CPU cores: 850 against 808 env steps/s, both at once)
+        seg_r, seg_m, stats = _stack(segs)
+        robot, mover, metrics = self._learn_all_j(self.robot, movers, seg_r, seg_m, stats, k_r, k_m, gamma_r,
+                                                  gamma_m, lr_r, lr_m, train_mover=train_mover)
+        return robot, mover if train_mover else movers, self.carry, metrics
+
+    def _learn_all(self, robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_r, lr_m,
+                   train_mover: bool):
+        """`_learn` of every seed (stacked states, segments and keys)."""
+        f = lambda r, m, sr, sm, st, kr, km: self._learn(learner.set_learning_rate(r, lr_r), m, sr, sm, st, kr, km,
+                                                         gamma_r, gamma_m, lr_m, train_mover)
+        return jax.vmap(f)(robot, mover, seg_r, seg_m, stats, k_r, k_m)
 
     def _iterate_all(self, robot, mover, carry, keys, gamma_r, gamma_m, lr_r, lr_m, phase: str):
         f = lambda r, m, c, k: self._iterate_one(r, m, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
