@@ -271,7 +271,8 @@ class Trainer:
         k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
         segs = []
         for i in range(self.seeds):
-            robot = learner.set_learning_rate(_index(self.robot, i), lr_r)
+            # acting only: `_learn_all` sets the learning rate of the update
+            robot = _index(self.robot, i)
             mover = None if movers is None else _index(movers, i)
             self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll[i], self.unroll)
             segs.append((seg_r, seg_m, stats))
