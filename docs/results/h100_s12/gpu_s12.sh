@@ -53,8 +53,8 @@ bench_train() {  # file, args...
 }
 
 benches() {
-  # 3. The env step at the new default (6 / 8) and, in the same run, at the old 3 / 5 (after the
-  #    evaluation since session 13, before it with BENCH_FIRST=1).
+  # 3. The env step at the new default (6 / 8) (after the evaluation since session 13, before it
+  #    with BENCH_FIRST=1).
   [ $(left) -gt 150 ] && bench_env bench_env_6_8.json --batch 8192
   # 4. Training throughput at the default batch (4096) on the new physics, one seed and the
   #    protocol's three (vmapped over seeds: 3 x 4096 environments)
