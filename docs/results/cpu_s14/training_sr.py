@@ -1,11 +1,13 @@
 """Training success rate at equal env steps, per run (mean of the iterations within 60 k steps of
 each mark; one number per seed). Run from the repository root:
-    .venv/bin/python docs/results/cpu_s14/training_sr.py
+    .venv/bin/python docs/results/cpu_s14/training_sr.py [--marks 1,2,3] [LABEL=METRICS_JSONL_GZ ...]
+(marks in millions of env steps per seed; runs given on the command line replace the list below).
 Each run's rate is against its own training movers (the adversary, or the scripted train patterns
 for vanilla RL), so compare GraspARL variants with each other, not with vanilla RL."""
 
 import gzip
 import json
+import sys
 
 import numpy as np
 
@@ -20,6 +22,12 @@ RUNS = {
     "vanilla RL seeds 0/1/2 (s15)": "docs/results/cpu_s15/vanilla_rl_3m/metrics.jsonl.gz",
 }
 MARKS = [0.25e6, 0.5e6, 0.75e6, 1e6, 1.5e6, 2e6, 2.5e6, 3e6]
+args = sys.argv[1:]
+if args[:1] == ["--marks"]:
+    MARKS = [float(m) * 1e6 for m in args[1].split(",")]
+    args = args[2:]
+if args:
+    RUNS = dict(a.split("=", 1) for a in args)
 
 print("| run | " + " | ".join(f"{m / 1e6:g} M" for m in MARKS) + " |")
 print("| --- |" + " ---: |" * len(MARKS))
