@@ -70,6 +70,13 @@ class EnvConfig:
     # rewards (SPEC §1)
     reward: str = "ogar"              # "ogar" or "vanilla" for the robot
     mover_reward: str = "grasparl"    # "grasparl" (r2 = -P_dis + P_close) or "zero_sum" (r2 = -r1)
+    # The grasparl mover's reward on the step the robot succeeds (SPEC §1: none, 0). Near the object
+    # SPEC's r2 is negative every step (d12 < d_safe), so a mover without it gains when the episode
+    # ends: the robot's success relieves it. Pool movers of open_pads runs moved the plate at 0.65-0.74
+    # of the speed bound, against 0.99 for the scripted patterns, and the final robots beat them in
+    # 97-99 % of episodes (docs/results/cpu_s19, mover_motion.py). Negative values (-r_success, say)
+    # charge the mover for every grasp it allows.
+    mover_r_success: float = 0.0
     r_success: float = 10.0
     p_out: float = -0.1
     w_dis: float = 1.0

@@ -300,6 +300,7 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     r1 = jnp.where(success, cfg.r_success, jnp.where(fell, cfg.p_out, shaped))
     if cfg.mover_reward == "grasparl":
         r2 = -p_dis + jnp.where(d12 < cfg.d_safe, -cfg.d_safe, 0.0)
+        r2 = r2 + jnp.where(success, cfg.mover_r_success, 0.0)
     else:
         r2 = -r1
     return dict(r1=r1, r2=r2, success=success, fell=fell & ~success, collided=collided,

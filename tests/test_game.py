@@ -179,7 +179,14 @@ def test_success_fall_and_vanilla():
     lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
     r = game.rewards(cfg, lifted, 0.07, 1, PADS, PADS, TOP)
     assert bool(r["success"]) and float(r["r1"]) == pytest.approx(cfg.r_success)
+    # the mover: SPEC's -P_dis + P_close on the success step too, plus mover_r_success if set
+    assert float(r["r2"]) == pytest.approx(float(r["d12"]) - cfg.d_safe, abs=1e-6)
+    charged = game.rewards(dataclasses.replace(cfg, mover_r_success=-10.0), lifted, 0.07, 1, PADS, PADS, TOP)
+    assert float(charged["r2"]) == pytest.approx(float(r["r2"]) - 10.0, abs=1e-6)
+    assert float(charged["r1"]) == pytest.approx(cfg.r_success)
     r = game.rewards(cfg, lifted, 0.07, 0, PADS, PADS, TOP)  # gripper open: not a grasp
+    assert float(game.rewards(dataclasses.replace(cfg, mover_r_success=-10.0), lifted, 0.07, 0, PADS, PADS,
+                              TOP)["r2"]) == pytest.approx(float(r["r2"]), abs=1e-6)  # no success: no charge
     assert not bool(r["success"])
     fallen = _geo([0.4, 0.0, 0.3], [0.7, 0.0, -0.15])
     r = game.rewards(cfg, fallen, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
