@@ -74,8 +74,9 @@ class EnvConfig:
     # SPEC's r2 is negative every step (d12 < d_safe), so a mover without it gains when the episode
     # ends: the robot's success relieves it. Pool movers of open_pads runs moved the plate at 0.65-0.74
     # of the speed bound, against 0.99 for the scripted patterns, and the final robots beat them in
-    # 97-99 % of episodes (docs/results/cpu_s19, mover_motion.py). Negative values (-r_success, say)
-    # charge the mover for every grasp it allows.
+    # 97-99 % of episodes (docs/results/cpu_s19, mover_motion.py). Negative values charge the mover
+    # for every grasp it allows: at -r_success, 3 M open_pads robots gained 0.04 above speed ratio
+    # 0.5 and lost 0.014 below, and the movers were no faster.
     mover_r_success: float = 0.0
     r_success: float = 10.0
     p_out: float = -0.1
