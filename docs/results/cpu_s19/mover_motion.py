@@ -56,9 +56,8 @@ robot_cfg = LearnerConfig.from_dict(run_cfg["robot"])
 mover_cfg = LearnerConfig.from_dict(run_cfg["mover"])
 
 
-def measure(env: Env, mover) -> dict:
+def measure(env: Env, robot, mover) -> dict:
     lay = env.layout
-    robot, _ = load(robot_file, robot_cfg, env.reset(jax.random.key(0), batch=1).game.obs_robot.shape[-1], 5)
     s = env.reset(jax.random.key(100 + SEED), batch=B)
     c = selfplay.init_carry(s, robot, mover)
     roll = selfplay.NativeRollout(env, train_mover=False)
@@ -90,16 +89,18 @@ def measure(env: Env, mover) -> dict:
 
 rows = []
 learned = Env(env_cfg, backend="native", patterns=TRAIN_PATTERNS)
-obs_m = learned.reset(jax.random.key(0), batch=1).game.obs_mover.shape[-1]
+probe = learned.reset(jax.random.key(0), batch=1).game
+obs_m = probe.obs_mover.shape[-1]
+robot, _ = load(robot_file, robot_cfg, probe.obs_robot.shape[-1], 5)  # loaded once, played against every mover
 for mid in members:
     m = pool[mid]
     mover, _ = load(f"{RUN}/pool/{SEED}/{m['file']}", mover_cfg, obs_m, 3)
     rows.append((f"pool member {mid} ({m['env_steps'] / 1e6:.2f} M steps, win rate {m['win_rate']:.2f})",
-                 measure(learned, mover)))
+                 measure(learned, robot, mover)))
     print(rows[-1], flush=True)
 for name, pats in (("scripted train patterns (line, sine, circle)", TRAIN_PATTERNS),
                    ("scripted test patterns (arc, oval, random waypoint, random action)", TEST_PATTERNS)):
-    rows.append((name, measure(Env(env_cfg, backend="native", patterns=pats), None)))
+    rows.append((name, measure(Env(env_cfg, backend="native", patterns=pats), robot, None)))
     print(rows[-1], flush=True)
 
 print(f"\n{RUN}, seed {SEED}: its final robot against each mover; {B} environments x {STEPS} steps\n")
