@@ -76,7 +76,7 @@ class EnvConfig:
     # of the speed bound, against 0.99 for the scripted patterns, and the final robots beat them in
     # 97-99 % of episodes (docs/results/cpu_s19, mover_motion.py). Negative values charge the mover
     # for every grasp it allows: at -r_success, 3 M open_pads robots gained 0.04 above speed ratio
-    # 0.5 and lost 0.014 below, and the movers were no faster.
+    # 0.5 and lost 0.014 below, and the movers were no faster. An error with the zero-sum mover.
     mover_r_success: float = 0.0
     r_success: float = 10.0
     p_out: float = -0.1
@@ -154,6 +154,10 @@ class EnvConfig:
             raise ValueError("env.target_yaw_offset must be in [-3.2, 3.2] rad")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
+        if self.mover_reward == "zero_sum" and self.mover_r_success != 0.0:
+            # the zero-sum mover already gets -r_success on the robot's success step
+            raise ValueError("env.mover_r_success applies to mover_reward = 'grasparl' only; "
+                             "the zero-sum mover already gets -r_success")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:
             raise ValueError("env.speed_ratio_low/high must satisfy 0 <= low < high <= 1")
         if self.substeps < 1 or self.max_steps < 1 or self.control_dt <= 0:
