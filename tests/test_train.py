@@ -33,6 +33,9 @@ def _run(args, **kw):
     ("[run]\nseed = 1\n[schedule]\nmover_gamma = 1.5\n", ["line 4", "schedule.mover_gamma"]),
     ("[run]\nseed = 1\n[env]\nmax_step = 300\n", ["line 4", "env.max_step", "unknown key"]),
     ("[robot]\nalgo = \"sac\"\n", ["line 2", "robot.algo", "ppo"]),
+    # the schedule sets both agents' rates every iteration: one in an agent's table would do nothing
+    ("[run]\nseed = 1\n[mover]\nlearning_rate = 1e-3\n", ["line 4", "mover.learning_rate", "mover_learning_rate"]),
+    ("[schedule]\nmover_learning_rate = 2.0\n", ["line 2", "schedule.mover_learning_rate", "(0, 1)"]),
 ])
 def test_config_errors_name_the_file_and_line(tmp_path, text, expect):
     cfg = tmp_path / "bad.toml"
@@ -156,6 +159,7 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     # env steps count per seed: each of the two seeds trained for the configured steps
     assert summary["finished"] and summary["phase"] == "done" and summary["env_steps"] == 640 + 128
     assert len(summary["final_success_rate"]) == 2 and len(summary["selected"]) == 2
+    assert summary["kept"] == []  # [finetune] keep_better is off by default
     final = _state(run)
     pool = final["pools"][0]
     # 20 training iterations, a snapshot of both seeds' movers every 2: 20 members made into the
@@ -208,6 +212,7 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     smoke run goes through training, selection and finetuning to its policies, and
     `bench train --backend native` prints the figures of that path."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
+    text += "\n[finetune]\nkeep_better = true\n"
     cfg = tmp_path / "smoke_native.toml"
     cfg.write_text(text)
     r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run"), "--quiet", "--json"])
@@ -219,6 +224,18 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     its = [m for m in lines if "event" not in m]
     assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in its)
+    # [finetune] keep_better: the finetuned robot and the selected candidate were
+    # scored on the same fresh episodes, the better one (ties: finetuned) is the shipped policy, and
+    # a discarded finetuned robot is kept beside it
+    kept = [m for m in lines if m.get("event") == "keep_better"]
+    assert len(kept) == 1 and kept[0]["kept"] == summary["kept"] and len(summary["kept"]) == 1
+    k = summary["kept"][0]
+    assert 0 <= k["finetuned_success_rate"] <= 1 and 0 <= k["selected_success_rate"] <= 1
+    assert k["finetuned"] == (k["finetuned_success_rate"] >= k["selected_success_rate"])
+    from safetensors import safe_open
+    with safe_open(str(tmp_path / "run" / "policies" / "robot_seed0.safetensors"), "np") as f:
+        assert f.metadata()["finetuned"] == str(k["finetuned"]).lower()
+    assert (tmp_path / "run" / "policies" / "robot_seed0_finetuned.safetensors").exists() != k["finetuned"]
     b = _run(["bench", "train", "--config", str(cfg), "--batch", "4", "--iterations", "1", "--json"])
     assert b.returncode == 0, b.stderr[-2000:]
     rows = json.loads(b.stdout)

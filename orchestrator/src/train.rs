@@ -57,6 +57,15 @@ pub struct Selected {
     pub success_rate: f64,
 }
 
+/// `[finetune] keep_better`'s verdict for one seed: both robots' success rates on the same fresh
+/// selection episodes (not the selection's own, whose best-of-candidates score is biased upward).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+pub struct Kept {
+    pub finetuned_success_rate: f64,
+    pub selected_success_rate: f64,
+    pub finetuned: bool,
+}
+
 /// Everything a resumed run needs besides the tensors (serde, `state.json`).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 pub struct RunState {
@@ -75,6 +84,9 @@ pub struct RunState {
     pub checkpoint: String,
     pub rollbacks: u32,
     pub final_success_rate: Vec<f64>,
+    /// Per seed, after finetuning with `keep_better` (empty otherwise; absent in older states).
+    #[serde(default)]
+    pub kept: Vec<Kept>,
 }
 
 /// The phase end at which `grasparl train --stop-after` stops.
@@ -280,7 +292,7 @@ impl<'py> Run<'py> {
         let sched = self.cfg.schedule.clone();
         let (lr_r, lr_m) = match phase {
             Phase::Finetune => (sched.finetune_learning_rate, 0.0),
-            _ => (sched.learning_rate, sched.learning_rate),
+            _ => (sched.learning_rate, sched.mover_lr()),
         };
         let py_phase = match (phase, self.cfg.run.mode) {
             (Phase::Finetune, _) => "finetune",
@@ -507,6 +519,44 @@ impl<'py> Run<'py> {
         self.t.set_state("robot", &maps, "policy")
     }
 
+    /// `[finetune] keep_better`: where a seed's selected candidate beats its finetuned robot on
+    /// fresh selection episodes, the candidate goes back in; the finetuned one is kept beside it as
+    /// `robot_seedN_finetuned.safetensors`.
+    fn keep_better(&mut self) -> Result<()> {
+        let slots = self.selection_slots()?;
+        let seed = self.cfg.run.seed ^ 0x6b65_6570; // "keep": other episodes than the selection's
+        let finetuned = self.t.get_state("robot", "policy")?;
+        let mut selected = Vec::new();
+        for (i, s) in self.st.selected.iter().enumerate() {
+            let c = &self.st.candidates[s.candidate.context("no candidate selected")?];
+            selected.push(load_map(&self.candidate_path(&c.dir, i))?);
+        }
+        let f = self.t.evaluate(None, &slots, seed)?;
+        let c = self.t.evaluate(Some(&selected), &slots, seed)?;
+        self.st.kept = (0..self.seeds)
+            .map(|i| {
+                let (fs, cs) = (rate(&f.success[i]), rate(&c.success[i]));
+                Kept { finetuned_success_rate: fs, selected_success_rate: cs, finetuned: fs >= cs }
+            })
+            .collect();
+        let mut maps = Vec::with_capacity(self.seeds);
+        for (i, (fm, sm)) in finetuned.into_iter().zip(selected).enumerate() {
+            if self.st.kept[i].finetuned {
+                maps.push(fm);
+            } else {
+                let name = format!("robot_{}_finetuned.safetensors", seed_dir(i));
+                let mut meta = self.policy_meta(i);
+                meta.insert("finetuned".into(), "true".into());
+                meta.insert("selection_success_rate".into(), format!("{:.4}", self.st.kept[i].finetuned_success_rate));
+                save_map(&self.dir.join("policies").join(name), &fm, &meta)?;
+                maps.push(sm);
+            }
+        }
+        self.t.set_state("robot", &maps, "policy")?;
+        self.append_metrics(&json!({"event": "keep_better", "env_steps": self.st.env_steps, "wall_s": self.wall(),
+            "kept": self.st.kept, "episodes": slots.objects.len()}))
+    }
+
     fn write_policies(&mut self) -> Result<()> {
         let slots = self.selection_slots()?;
         let r = self.t.evaluate(None, &slots, self.cfg.run.seed)?;
@@ -547,6 +597,10 @@ impl<'py> Run<'py> {
             (
                 "selection_success_rate".to_string(),
                 format!("{:.4}", self.st.final_success_rate.get(i).copied().unwrap_or(0.0)),
+            ),
+            (
+                "finetuned".to_string(),
+                self.st.kept.get(i).map_or(self.cfg.schedule.finetune_env_steps > 0, |k| k.finetuned).to_string(),
             ),
         ])
     }
@@ -642,6 +696,7 @@ pub struct TrainSummary {
     pub device: String,
     pub selected: Vec<Selected>,
     pub final_success_rate: Vec<f64>,
+    pub kept: Vec<Kept>,
     pub pool_sizes: Vec<usize>,
     pub rollbacks: u32,
 }
@@ -720,6 +775,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             checkpoint: String::new(),
             rollbacks: 0,
             final_success_rate: Vec::new(),
+            kept: Vec::new(),
         }
     };
     let wall_at_start = st.wall_s;
@@ -785,6 +841,9 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                     break false;
                 }
                 run.st.phase = Phase::Done;
+                if run.cfg.finetune.keep_better {
+                    run.keep_better()?;
+                }
                 run.write_policies()?;
                 run.checkpoint()?;
             }
@@ -800,6 +859,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         device: run.t.info.device.clone(),
         selected: run.st.selected.clone(),
         final_success_rate: run.st.final_success_rate.clone(),
+        kept: run.st.kept.clone(),
         pool_sizes: run.st.pools.iter().map(Pool::len).collect(),
         rollbacks: run.st.rollbacks,
     };
@@ -863,15 +923,15 @@ pub fn bench_train(
         cfg.run.backend = backend;
         let t = PyTrainer::new(py, &trainer_config(&cfg, b, seeds, None))?;
         t.start(phase, 0)?;
-        let lr = cfg.schedule.learning_rate;
+        let lr = (cfg.schedule.learning_rate, cfg.schedule.mover_lr());
         let g = (cfg.schedule.gamma_start, cfg.schedule.mover_gamma);
         let t0 = Instant::now();
-        t.iterate(0, 0, g, (lr, lr))?;
+        t.iterate(0, 0, g, lr)?;
         let compile_s = t0.elapsed().as_secs_f64();
         let mut secs: Vec<f64> = Vec::new();
         for it in 1..=iterations {
             let t1 = Instant::now();
-            t.iterate(it, 0, g, (lr, lr))?;
+            t.iterate(it, 0, g, lr)?;
             secs.push(t1.elapsed().as_secs_f64());
         }
         secs.sort_by(f64::total_cmp);

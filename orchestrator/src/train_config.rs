@@ -83,7 +83,11 @@ pub struct ScheduleConfig {
     pub gamma_growth: f64,
     pub gamma_max: f64,
     pub mover_gamma: f64,
+    /// The robot's learning rate in the first phase, and the mover's unless `mover_learning_rate`
+    /// is set (the agents' tables take none: the schedule owns both).
     pub learning_rate: f64,
+    /// The adversarial mover's own rate (default: `learning_rate`).
+    pub mover_learning_rate: Option<f64>,
     pub finetune_learning_rate: f64,
 }
 
@@ -97,6 +101,7 @@ impl Default for ScheduleConfig {
             gamma_max: 0.96,
             mover_gamma: 0.9,
             learning_rate: 1e-3,
+            mover_learning_rate: None,
             finetune_learning_rate: 1e-4,
         }
     }
@@ -106,6 +111,11 @@ impl ScheduleConfig {
     /// The robot's discount after `t` env steps (per seed).
     pub fn gamma(&self, t: u64) -> f64 {
         (self.gamma_start + self.gamma_growth * t as f64).min(self.gamma_max)
+    }
+
+    /// The mover's learning rate in the adversarial phase.
+    pub fn mover_lr(&self) -> f64 {
+        self.mover_learning_rate.unwrap_or(self.learning_rate)
     }
 }
 
@@ -167,11 +177,16 @@ pub struct FinetuneConfig {
     pub max_delay: u32,
     pub max_hold: u32,
     pub max_repeat: u32,
+    /// After finetuning, each seed's finetuned robot and its selected candidate are scored on
+    /// fresh selection episodes and the better is kept (ties: the finetuned one). Off by default:
+    /// on session 21's test-pattern measurement finetuning helped every run (+0.02 to +0.08 SR
+    /// at speed <= 0.5) even where it lowered the selection-pattern score.
+    pub keep_better: bool,
 }
 
 impl Default for FinetuneConfig {
     fn default() -> Self {
-        FinetuneConfig { max_delay: 3, max_hold: 3, max_repeat: 3 }
+        FinetuneConfig { max_delay: 3, max_hold: 3, max_repeat: 3, keep_better: false }
     }
 }
 
@@ -378,6 +393,20 @@ impl TrainConfig {
         bad("schedule", "gamma_growth", s.gamma_growth >= 0.0, "must not be negative");
         bad("schedule", "mover_gamma", (0.0..1.0).contains(&s.mover_gamma), "must be in [0, 1)");
         bad("schedule", "learning_rate", s.learning_rate > 0.0 && s.learning_rate < 1.0, "must be in (0, 1)");
+        bad("schedule", "mover_learning_rate", s.mover_lr() > 0.0 && s.mover_lr() < 1.0, "must be in (0, 1)");
+        // LearnerConfig has a learning_rate for direct use from Python; in a run the schedule
+        // sets both agents' rates every iteration, so one in an agent's table would do nothing
+        for (table, instead) in
+            [("robot", "learning_rate and finetune_learning_rate"), ("mover", "mover_learning_rate")]
+        {
+            let t = if table == "robot" { &self.robot } else { &self.mover };
+            bad(
+                table,
+                "learning_rate",
+                !t.contains_key("learning_rate"),
+                &format!("the schedule sets it: use [schedule] {instead}"),
+            );
+        }
         bad(
             "schedule",
             "finetune_learning_rate",
