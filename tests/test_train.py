@@ -213,6 +213,7 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     `bench train --backend native` prints the figures of that path."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
     text += "\n[finetune]\nkeep_better = true\n"
+    text = text.replace("finetune_env_steps = 128", "finetune_env_steps = 128\nmover_learning_rate = 2e-3", 1)
     cfg = tmp_path / "smoke_native.toml"
     cfg.write_text(text)
     r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run"), "--quiet", "--json"])
@@ -224,6 +225,8 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     its = [m for m in lines if "event" not in m]
     assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in its)
+    # the mover's own rate while it learns; the pool opponent of finetuning is frozen
+    assert [m["lr_mover"] for m in its] == [2e-3] * 8 + [0.0] * 4 and {m["lr_robot"] for m in its} == {1e-3, 1e-4}
     # [finetune] keep_better: the finetuned robot and the selected candidate were
     # scored on the same fresh episodes, the better one (ties: finetuned) is the shipped policy, and
     # a discarded finetuned robot is kept beside it

@@ -348,7 +348,7 @@ impl<'py> Run<'py> {
             // throughput counts every seed's environments
             let sps = self.t.info.env_steps_per_iteration as f64 / m.seconds.max(1e-9);
             let mut line = json!({"phase": phase, "iteration": self.st.iteration, "env_steps": self.st.env_steps,
-                "gamma_robot": gamma, "lr_robot": lr_r, "seconds": m.seconds, "env_steps_per_s": sps,
+                "gamma_robot": gamma, "lr_robot": lr_r, "lr_mover": lr_m, "seconds": m.seconds, "env_steps_per_s": sps,
                 "wall_s": self.wall()});
             for (k, v) in &m.values {
                 line[k] = json!(v);
