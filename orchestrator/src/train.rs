@@ -510,13 +510,18 @@ impl<'py> Run<'py> {
         Ok(())
     }
 
-    fn load_selected(&self) -> Result<()> {
+    /// Each seed's selected candidate, as a parameter map.
+    fn selected_maps(&self) -> Result<Vec<TensorMap>> {
         let mut maps = Vec::new();
         for (i, s) in self.st.selected.iter().enumerate() {
             let c = &self.st.candidates[s.candidate.context("no candidate selected")?];
             maps.push(load_map(&self.candidate_path(&c.dir, i))?);
         }
-        self.t.set_state("robot", &maps, "policy")
+        Ok(maps)
+    }
+
+    fn load_selected(&self) -> Result<()> {
+        self.t.set_state("robot", &self.selected_maps()?, "policy")
     }
 
     /// `[finetune] keep_better`: where a seed's selected candidate beats its finetuned robot on
@@ -526,11 +531,7 @@ impl<'py> Run<'py> {
         let slots = self.selection_slots()?;
         let seed = self.cfg.run.seed ^ 0x6b65_6570; // "keep": other episodes than the selection's
         let finetuned = self.t.get_state("robot", "policy")?;
-        let mut selected = Vec::new();
-        for (i, s) in self.st.selected.iter().enumerate() {
-            let c = &self.st.candidates[s.candidate.context("no candidate selected")?];
-            selected.push(load_map(&self.candidate_path(&c.dir, i))?);
-        }
+        let selected = self.selected_maps()?;
         let f = self.t.evaluate(None, &slots, seed)?;
         let c = self.t.evaluate(Some(&selected), &slots, seed)?;
         self.st.kept = (0..self.seeds)

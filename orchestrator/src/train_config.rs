@@ -396,10 +396,10 @@ impl TrainConfig {
         bad("schedule", "mover_learning_rate", s.mover_lr() > 0.0 && s.mover_lr() < 1.0, "must be in (0, 1)");
         // LearnerConfig has a learning_rate for direct use from Python; in a run the schedule
         // sets both agents' rates every iteration, so one in an agent's table would do nothing
-        for (table, instead) in
-            [("robot", "learning_rate and finetune_learning_rate"), ("mover", "mover_learning_rate")]
-        {
-            let t = if table == "robot" { &self.robot } else { &self.mover };
+        for (table, t, instead) in [
+            ("robot", &self.robot, "learning_rate and finetune_learning_rate"),
+            ("mover", &self.mover, "mover_learning_rate"),
+        ] {
             bad(
                 table,
                 "learning_rate",
