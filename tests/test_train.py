@@ -243,3 +243,28 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     assert b.returncode == 0, b.stderr[-2000:]
     rows = json.loads(b.stdout)
     assert [(x["backend"], x["batch"]) for x in rows] == [("native", 4)] and rows[0]["env_steps_per_s"] > 0
+
+
+def test_the_scripted_mode_trains_selects_and_finetunes_at_the_low_rate(tmp_path):
+    """`mode = "scripted"` (vanilla RL and w/o ADV) with `finetune_env_steps > 0`: after selection
+    the robot goes on against the same scripted movers at `finetune_learning_rate`, the schedule of
+    GraspARL's finetuning without its pool; no mover learns and no pool is made."""
+    text = (ROOT / "configs" / "smoke.toml").read_text().replace(
+        'mode = "adversarial"', 'mode = "scripted"\nbackend = "native"', 1)
+    text = text.replace("[env]\n", '[env]\nreward = "vanilla"\n', 1)
+    cfg = tmp_path / "smoke_scripted.toml"
+    cfg.write_text(text)
+    r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run"), "--quiet", "--json"])
+    assert r.returncode == 0, r.stderr[-2000:]
+    summary = json.loads(r.stdout)
+    assert summary["finished"] and summary["phase"] == "done"
+    lines = [json.loads(x) for x in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
+    its = [m for m in lines if "event" not in m and "phase" in m]
+    assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
+    assert [m["lr_robot"] for m in its] == [1e-3] * 8 + [1e-4] * 4
+    assert {m["lr_mover"] for m in its} == {0.0}
+    assert not any("mover_policy_loss" in m or "opponents" in m for m in its)
+    assert not list((tmp_path / "run" / "pool").rglob("*.safetensors"))
+    from safetensors import safe_open
+    with safe_open(str(tmp_path / "run" / "policies" / "robot.safetensors"), "np") as f:
+        assert f.metadata()["env_steps"] == str(256 + 128)

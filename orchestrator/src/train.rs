@@ -225,7 +225,10 @@ impl<'py> Run<'py> {
         }
         // a run stopped at the start of finetuning has drawn no opponents yet: its first
         // iteration draws them
-        if self.st.phase == Phase::Finetune && self.st.opponents.iter().all(Option::is_some) {
+        if self.st.phase == Phase::Finetune
+            && self.cfg.run.mode == Mode::Adversarial
+            && self.st.opponents.iter().all(Option::is_some)
+        {
             self.load_opponents()?;
         }
         Ok(())
@@ -290,14 +293,20 @@ impl<'py> Run<'py> {
     fn iterate_phase(&mut self, phase: Phase, deadline: Option<Instant>) -> Result<bool> {
         let iters = self.phase_iters(phase);
         let sched = self.cfg.schedule.clone();
-        let (lr_r, lr_m) = match phase {
-            Phase::Finetune => (sched.finetune_learning_rate, 0.0),
-            _ => (sched.learning_rate, sched.mover_lr()),
+        // lr_m is the rate of a mover that learns: none in finetuning (a frozen pool member) or
+        // in the scripted mode
+        let (lr_r, lr_m) = match (phase, self.cfg.run.mode) {
+            (Phase::Finetune, _) => (sched.finetune_learning_rate, 0.0),
+            (_, Mode::Scripted) => (sched.learning_rate, 0.0),
+            (_, Mode::Adversarial) => (sched.learning_rate, sched.mover_lr()),
         };
+        // the scripted mode's finetuning is a low-rate tail against the same scripted movers: the
+        // schedule of GraspARL's finetuning without its pool opponents
+        let pool_opponents = phase == Phase::Finetune && self.cfg.run.mode == Mode::Adversarial;
         let py_phase = match (phase, self.cfg.run.mode) {
-            (Phase::Finetune, _) => "finetune",
-            (_, Mode::Adversarial) => "adversarial",
             (_, Mode::Scripted) => "scripted",
+            (Phase::Finetune, Mode::Adversarial) => "finetune",
+            (_, Mode::Adversarial) => "adversarial",
         };
         self.t.start(py_phase, self.st.env_steps)?;
         let bar = self.progress(phase, iters * self.per_iter());
@@ -310,7 +319,7 @@ impl<'py> Run<'py> {
                 return Ok(false);
             }
             let it = self.st.iteration;
-            if phase == Phase::Finetune && it.is_multiple_of(self.cfg.pool.opponent_every) {
+            if pool_opponents && it.is_multiple_of(self.cfg.pool.opponent_every) {
                 self.draw_opponents(it)?;
             }
             if inject == Some(it) && self.st.rollbacks == 0 && phase == Phase::Train {
@@ -353,7 +362,7 @@ impl<'py> Run<'py> {
             for (k, v) in &m.values {
                 line[k] = json!(v);
             }
-            if phase == Phase::Finetune {
+            if pool_opponents {
                 self.record_games(&m)?;
                 line["opponents"] = json!(self.st.opponents);
             }

@@ -75,7 +75,9 @@ impl Default for RunConfig {
 pub struct ScheduleConfig {
     /// Environment steps (per seed) of the adversarial or scripted phase.
     pub train_env_steps: u64,
-    /// Environment steps (per seed) of finetuning against the pool (0: no finetuning).
+    /// Environment steps (per seed) of finetuning after selection, at `finetune_learning_rate`
+    /// (0: none): against pool movers in the adversarial mode, against the same scripted movers
+    /// in the scripted mode (a low-rate tail, to tell the pool's part from the rate's).
     pub finetune_env_steps: u64,
     /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = env steps of the seed so far (all
     /// of its environments: the paper's global step count, so the schedule is batch-independent).
@@ -413,12 +415,6 @@ impl TrainConfig {
             s.finetune_learning_rate > 0.0 && s.finetune_learning_rate < 1.0,
             "must be in (0, 1)",
         );
-        bad(
-            "schedule",
-            "finetune_env_steps",
-            s.finetune_env_steps == 0 || r.mode == Mode::Adversarial,
-            "finetuning plays pool movers, which only the adversarial mode makes: set it to 0",
-        );
         bad("pool", "capacity", p.capacity >= 1, "must be positive");
         bad("pool", "snapshot_every", p.snapshot_every >= 1, "must be positive");
         bad("pool", "opponent_every", p.opponent_every >= 1, "must be positive");
@@ -477,9 +473,8 @@ mod tests {
         assert!(err.contains("line 5") && err.contains("schedule.gamma_start"), "{err}");
         let err = TrainConfig::parse(p, "[selection]\npatterns = [\"arc\"]\n").unwrap_err();
         assert!(err.contains("test pattern") && err.contains("line 2"), "{err}");
-        let err =
-            TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nfinetune_env_steps = 5\n").unwrap_err();
-        assert!(err.contains("finetune_env_steps") && err.contains("line 4"), "{err}");
+        // the scripted mode's finetuning: a low-rate tail against its own scripted movers
+        assert!(TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nfinetune_env_steps = 5\n").is_ok());
     }
 
     #[test]
