@@ -8,6 +8,7 @@ import json
 import os
 import pathlib
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -27,11 +28,11 @@ PROTOCOL = ["--patterns", "arc,oval", "--speed-ratios", "0.2,0.5", "--objects", 
             "--seeds", "1", "--episodes", "1", "--backend", "native", "--quiet"]
 
 
-def _policy(path: pathlib.Path) -> pathlib.Path:
+def _policy(path: pathlib.Path, seed: int = 3) -> pathlib.Path:
     """An untrained robot policy file as training writes it (params + observation statistics,
     the learner config in the metadata)."""
     cfg = {"network": "lstm", "lstm_units": 16, "hidden": [32]}
-    st = learner.init(jax.random.key(3), LearnerConfig.from_dict(cfg), game.OBS_ROBOT, 5)
+    st = learner.init(jax.random.key(seed), LearnerConfig.from_dict(cfg), game.OBS_ROBOT, 5)
     flat = from_map(to_map(jax.device_get(flatten(st)), POLICY_PREFIXES))  # the file dtypes (F32, I32)
     save_file(flat, str(path), metadata={"learner": json.dumps(cfg), "agent": "robot"})
     return path
@@ -95,6 +96,14 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     html = (part / "report.html").read_text()
     for m in ("ukf_cp", "untrained"):
         assert re.search(rf"<tr><td>{m}</td><td>[^<]+</td><td>2</td><td>8</td>", html), m
+
+    # units copied into a new evaluation are reused only where the same policy acts: another
+    # file under the method's name is refused, naming the unit (the baseline's units pass)
+    copied = tmp_path / "copied"
+    shutil.copytree(full / "units", copied / "units")
+    p = _eval(copied, _policy(tmp_path / "other.safetensors", seed=4))
+    _, err = p.communicate(timeout=300)
+    assert p.returncode != 0 and "untrained.seed0.arc.csv" in err and "another untrained" in err, err
 
 
 def test_eval_rejects_bad_arguments(tmp_path):

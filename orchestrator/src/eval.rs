@@ -144,6 +144,63 @@ pub struct UnitTiming {
     pub episodes: usize,
     /// Wall time of the unit's episodes (the first unit of a process includes compilation).
     pub seconds: f64,
+    /// What acted (`unit_source`): a unit found in `units/` is reused only if it matches, so a
+    /// units folder copied from another evaluation cannot pass off another policy's episodes
+    /// (units written before session 22 have none and are trusted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+/// FNV-1a of a file's bytes: a content fingerprint, stable across Rust versions.
+fn fingerprint(path: &Path) -> Result<String> {
+    let bytes = std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+    let h = bytes.iter().fold(0xcbf2_9ce4_8422_2325u64, |h, b| (h ^ *b as u64).wrapping_mul(0x0100_0000_01b3));
+    Ok(format!("{h:016x}"))
+}
+
+/// What acts in method `m`'s units of seed `s`: the policy file's content, or the baseline and
+/// the content of `--baselines-config` (the built-in defaults: "default").
+fn unit_source(m: &Method, s: u32, p: &Protocol) -> Result<String> {
+    let config = || p.baselines_config.as_deref().map(fingerprint).transpose().map(|h| h.unwrap_or("default".into()));
+    Ok(match &m.kind {
+        MethodKind::UkfCp => format!("ukf_cp:{}", config()?),
+        MethodKind::Dgrma => format!("dgrma:{}", config()?),
+        MethodKind::Policy { files } => format!("policy:{}", fingerprint(policy_file(m, files, s, p.seeds)?)?),
+    })
+}
+
+/// Seed `s`'s policy file of method `m`.
+fn policy_file<'a>(m: &Method, files: &'a [PathBuf], s: u32, seeds: u32) -> Result<&'a PathBuf> {
+    files
+        .get(s as usize)
+        .with_context(|| format!("method {}: {} policy file(s) for {seeds} seeds", m.name, files.len()))
+}
+
+/// A unit found on disk must be the one this protocol would run: its rows (method, seed,
+/// pattern, episode count) and, where recorded, its source.
+fn check_unit(
+    file: &Path,
+    rows: &[Row],
+    timing: Option<&UnitTiming>,
+    expect: (&str, u32, &str, usize),
+    source: &str,
+) -> Result<()> {
+    let (method, seed, pattern, n) = expect;
+    let redo = || format!("remove {} (and its .json) to evaluate it again, or choose another --out", file.display());
+    if rows.len() != n || rows.iter().any(|r| r.method != method || r.seed != seed || r.pattern != pattern) {
+        bail!(
+            "{} holds {} episodes of another protocol (this one has {n} of {method}, seed {seed}, {pattern}): {}",
+            file.display(),
+            rows.len(),
+            redo()
+        );
+    }
+    if let Some(found) = timing.and_then(|t| t.source.as_deref()) {
+        if found != source {
+            bail!("{} was evaluated with another {method} ({found}, now {source}): {}", file.display(), redo());
+        }
+    }
+    Ok(())
 }
 
 pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
@@ -238,14 +295,17 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
         for s in 0..p.seeds {
             for (pi, pat) in p.patterns.iter().enumerate() {
                 let file = unit_file(dir, &m.name, s, pat);
+                let source = unit_source(m, s, p)?;
                 done += 1;
                 if file.is_file() {
-                    rows.extend(read_csv(&file)?);
+                    let unit = read_csv(&file)?;
                     // units written before timings were recorded have none
                     let tf = file.with_extension("json");
-                    if tf.is_file() {
-                        timings.push(load_json::<UnitTiming>(&tf)?);
-                    }
+                    let timing = if tf.is_file() { Some(load_json::<UnitTiming>(&tf)?) } else { None };
+                    let n = p.intervals.len() * objs.len() * p.episodes as usize;
+                    check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, n), &source)?;
+                    rows.extend(unit);
+                    timings.extend(timing);
                     continue;
                 }
                 let mut slots = Slots::default();
@@ -270,10 +330,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                         run(&b, dgrma_controllers(&b, &cfg, pl, slots.len()), &slots, seed)?
                     }
                     MethodKind::Policy { files } => {
-                        let f = files.get(s as usize).with_context(|| {
-                            format!("method {}: {} policy file(s) for {} seeds", m.name, files.len(), p.seeds)
-                        })?;
-                        let (map, learner, env) = load_policy(f)?;
+                        let (map, learner, env) = load_policy(policy_file(m, files, s, p.seeds)?)?;
                         b.evaluate_policy(&learner, &map, &env, &slots, seed)?
                     }
                 };
@@ -300,6 +357,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                     device: b.info.device.clone(),
                     episodes: unit.len(),
                     seconds: t0.elapsed().as_secs_f64(),
+                    source: Some(source),
                 };
                 save_json(&file.with_extension("json"), &timing)?;
                 write_csv(&file, &unit)?;
@@ -556,6 +614,7 @@ mod tests {
             device: d.into(),
             episodes: e,
             seconds: s,
+            source: None,
         };
         let ts = [t("a", "H100", 100, 2.0), t("b", "H100", 50, 1.0), t("a", "H100", 100, 3.0), t("a", "H200", 10, 1.0)];
         let g = throughput(&ts);
@@ -565,6 +624,42 @@ mod tests {
         assert_eq!((g[2].device.as_str(), g[2].episodes), ("H200", 10));
         assert_eq!(devices(&ts), "H100 + H200");
         assert_eq!(devices(&[]), "device not recorded");
+    }
+
+    #[test]
+    fn a_reused_unit_must_match_the_protocol_and_its_source() {
+        let f = Path::new("units/m.seed0.arc.csv");
+        let rows: Vec<Row> =
+            (0..4).map(|i| Row { episode: i, ..row("m", "arc", 0.5, "sugar_box", i % 2 == 0, 9) }).collect();
+        let timing = |src: Option<&str>| UnitTiming {
+            method: "m".into(),
+            device: "cpu".into(),
+            episodes: 4,
+            seconds: 1.0,
+            source: src.map(String::from),
+        };
+        let ok = timing(Some("policy:01"));
+        check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:01").unwrap();
+        // units from before sources were recorded are trusted
+        check_unit(f, &rows, None, ("m", 0, "arc", 4), "policy:01").unwrap();
+        check_unit(f, &rows, Some(&timing(None)), ("m", 0, "arc", 4), "policy:01").unwrap();
+        let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02").unwrap_err().to_string();
+        assert!(err.contains("another m") && err.contains("policy:01") && err.contains("remove"), "{err}");
+        for expect in [("m", 0, "arc", 8), ("m", 1, "arc", 4), ("m", 0, "oval", 4), ("n", 0, "arc", 4)] {
+            let err = check_unit(f, &rows, Some(&ok), expect, "policy:01").unwrap_err().to_string();
+            assert!(err.contains("another protocol"), "{err}");
+        }
+        let dir = std::env::temp_dir().join(format!("grasparl_fp_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        std::fs::write(&a, b"robot").unwrap();
+        std::fs::write(&b, b"robot!").unwrap();
+        assert_eq!(fingerprint(&a).unwrap(), fingerprint(&a).unwrap());
+        assert_ne!(fingerprint(&a).unwrap(), fingerprint(&b).unwrap());
+        // FNV-1a's published value for the empty input
+        std::fs::write(&b, b"").unwrap();
+        assert_eq!(fingerprint(&b).unwrap(), "cbf29ce484222325");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
