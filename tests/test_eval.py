@@ -101,9 +101,18 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     # file under the method's name is refused, naming the unit (the baseline's units pass)
     copied = tmp_path / "copied"
     shutil.copytree(full / "units", copied / "units")
-    p = _eval(copied, _policy(tmp_path / "other.safetensors", seed=4))
+    other = _policy(tmp_path / "other.safetensors", seed=4)
+    p = _eval(copied, other)
     _, err = p.communicate(timeout=300)
     assert p.returncode != 0 and "untrained.seed0.arc.csv" in err and "another untrained" in err, err
+    # --redo-stale (what `grasparl demo` passes) evaluates those units again and keeps the others
+    ukf = (copied / "units" / "ukf_cp.seed0.arc.json").read_text()
+    p = _eval(copied, other, "--resume", "--redo-stale", "--json")
+    out, err = p.communicate(timeout=600)
+    assert p.returncode == 0, err
+    assert err.count("evaluating it again") == 2, err
+    assert (copied / "units" / "ukf_cp.seed0.arc.json").read_text() == ukf
+    assert json.loads(out)["methods"]["ukf_cp"] == summary["methods"]["ukf_cp"]
 
 
 def test_eval_rejects_bad_arguments(tmp_path):

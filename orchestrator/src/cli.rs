@@ -127,6 +127,10 @@ pub struct EvalArgs {
     /// Continue the evaluation in --out (its protocol.json wins over the command line).
     #[arg(long)]
     pub resume: bool,
+    /// Evaluate again a unit found in --out/units whose policy file (or baselines config) has
+    /// changed since, or whose rows are another protocol's, instead of stopping at it.
+    #[arg(long)]
+    pub redo_stale: bool,
     #[arg(long)]
     pub quiet: bool,
     #[arg(long)]
@@ -480,7 +484,7 @@ fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
     // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
     // its defaults, e.g. --seeds 3, refuse the run's policies); --resume on an empty --out starts one
     let p = if a.resume && a.out.join(PROTOCOL_FILE).is_file() { None } else { Some(eval_protocol(a)?) };
-    let (summary, wall) = eval(py, p, &a.out, a.quiet)?;
+    let (summary, wall) = eval(py, p, &a.out, a.redo_stale, a.quiet)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
     } else {
@@ -634,8 +638,10 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         policy: vec![],
         seed: 0,
         run: RunOpts::default(),
-        // a finished demo reprints its results, a killed one continues, a first one starts
+        // a finished demo reprints its results, a killed one continues, a first one starts; a
+        // policy updated since (a pull) is evaluated again
         resume: true,
+        redo_stale: true,
         out,
         quiet: false,
         json: false,

@@ -186,7 +186,12 @@ fn check_unit(
     source: &str,
 ) -> Result<()> {
     let (method, seed, pattern, n) = expect;
-    let redo = || format!("remove {} (and its .json) to evaluate it again, or choose another --out", file.display());
+    let redo = || {
+        format!(
+            "remove {} (and its .json) or pass --redo-stale to evaluate it again, or choose another --out",
+            file.display()
+        )
+    };
     if rows.len() != n || rows.iter().any(|r| r.method != method || r.seed != seed || r.pattern != pattern) {
         bail!(
             "{} holds {} episodes of another protocol (this one has {n} of {method}, seed {seed}, {pattern}): {}",
@@ -276,7 +281,7 @@ pub fn devices(timings: &[UnitTiming]) -> String {
 }
 
 /// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
-pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result<Outcome> {
+pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quiet: bool) -> Result<Outcome> {
     let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend}).to_string())?;
     let pats: Vec<usize> = p.patterns.iter().map(|n| b.pattern_id(n)).collect::<Result<_>>()?;
     let names: Vec<String> =
@@ -303,10 +308,16 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, quiet: bool) -> Result
                     let tf = file.with_extension("json");
                     let timing = if tf.is_file() { Some(load_json::<UnitTiming>(&tf)?) } else { None };
                     let n = p.intervals.len() * objs.len() * p.episodes as usize;
-                    check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, n), &source)?;
-                    rows.extend(unit);
-                    timings.extend(timing);
-                    continue;
+                    match check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, n), &source) {
+                        Ok(()) => {
+                            rows.extend(unit);
+                            timings.extend(timing);
+                            continue;
+                        }
+                        // --redo-stale: the unit is run below and overwritten
+                        Err(e) if redo_stale => eprintln!("{e:#}: evaluating it again (--redo-stale)"),
+                        Err(e) => return Err(e),
+                    }
                 }
                 let mut slots = Slots::default();
                 let mut keys = Vec::new();
@@ -530,7 +541,7 @@ pub fn table(s: &Summary) -> String {
 /// Runs an evaluation to the end (results.csv, summary.json, figures, report.html): a new one with
 /// protocol `p` in an empty `dir`, or, with `None`, the interrupted one in `dir`, under the
 /// protocol it saved (`--resume`), so the command line need not repeat it.
-pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, quiet: bool) -> Result<(Summary, f64)> {
+pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, redo_stale: bool, quiet: bool) -> Result<(Summary, f64)> {
     let proto_path = dir.join(PROTOCOL_FILE);
     let p = match p {
         None => load_json::<Protocol>(&proto_path)
@@ -549,7 +560,7 @@ pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, quiet: bool) -> Res
         }
     };
     let t0 = Instant::now();
-    let out = evaluate(py, &p, dir, quiet)?;
+    let out = evaluate(py, &p, dir, redo_stale, quiet)?;
     let wall = t0.elapsed().as_secs_f64();
     write_csv(&dir.join("results.csv"), &out.rows)?;
     let summary = summarize(&out.rows, out.max_steps);
