@@ -295,20 +295,21 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quie
     let mut rows = Vec::new();
     let mut timings = Vec::new();
     let total = p.methods.len() * p.seeds as usize * p.patterns.len();
+    let per_unit = p.intervals.len() * objs.len() * p.episodes as usize;
     let mut done = 0;
     for m in &p.methods {
         for s in 0..p.seeds {
+            // one fingerprint per method and seed: its units share the policy file
+            let source = unit_source(m, s, p)?;
             for (pi, pat) in p.patterns.iter().enumerate() {
                 let file = unit_file(dir, &m.name, s, pat);
-                let source = unit_source(m, s, p)?;
                 done += 1;
                 if file.is_file() {
                     let unit = read_csv(&file)?;
                     // units written before timings were recorded have none
                     let tf = file.with_extension("json");
                     let timing = if tf.is_file() { Some(load_json::<UnitTiming>(&tf)?) } else { None };
-                    let n = p.intervals.len() * objs.len() * p.episodes as usize;
-                    match check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, n), &source) {
+                    match check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, per_unit), &source) {
                         Ok(()) => {
                             rows.extend(unit);
                             timings.extend(timing);
@@ -368,7 +369,7 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quie
                     device: b.info.device.clone(),
                     episodes: unit.len(),
                     seconds: t0.elapsed().as_secs_f64(),
-                    source: Some(source),
+                    source: Some(source.clone()),
                 };
                 save_json(&file.with_extension("json"), &timing)?;
                 write_csv(&file, &unit)?;

@@ -179,6 +179,13 @@ impl<'py> Run<'py> {
         steps.div_ceil(self.per_iter())
     }
 
+    /// Whether `phase` plays pool movers: finetuning in the adversarial mode. The scripted
+    /// mode's finetuning is a low-rate tail against the same scripted movers (GraspARL's
+    /// schedule without its pool opponents).
+    fn plays_pool(&self, phase: Phase) -> bool {
+        phase == Phase::Finetune && self.cfg.run.mode == Mode::Adversarial
+    }
+
     fn wall(&self) -> f64 {
         self.wall_at_start + self.started.elapsed().as_secs_f64()
     }
@@ -225,10 +232,7 @@ impl<'py> Run<'py> {
         }
         // a run stopped at the start of finetuning has drawn no opponents yet: its first
         // iteration draws them
-        if self.st.phase == Phase::Finetune
-            && self.cfg.run.mode == Mode::Adversarial
-            && self.st.opponents.iter().all(Option::is_some)
-        {
+        if self.plays_pool(self.st.phase) && self.st.opponents.iter().all(Option::is_some) {
             self.load_opponents()?;
         }
         Ok(())
@@ -300,9 +304,7 @@ impl<'py> Run<'py> {
             (_, Mode::Scripted) => (sched.learning_rate, 0.0),
             (_, Mode::Adversarial) => (sched.learning_rate, sched.mover_lr()),
         };
-        // the scripted mode's finetuning is a low-rate tail against the same scripted movers: the
-        // schedule of GraspARL's finetuning without its pool opponents
-        let pool_opponents = phase == Phase::Finetune && self.cfg.run.mode == Mode::Adversarial;
+        let pool_opponents = self.plays_pool(phase);
         let py_phase = match (phase, self.cfg.run.mode) {
             (_, Mode::Scripted) => "scripted",
             (Phase::Finetune, Mode::Adversarial) => "finetune",
