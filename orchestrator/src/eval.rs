@@ -177,35 +177,28 @@ fn policy_file<'a>(m: &Method, files: &'a [PathBuf], s: u32, seeds: u32) -> Resu
 }
 
 /// A unit found on disk must be the one this protocol would run: its rows (method, seed,
-/// pattern, episode count) and, where recorded, its source.
+/// pattern, episode count) and, where recorded, its source. `Err` says what differs.
 fn check_unit(
     file: &Path,
     rows: &[Row],
     timing: Option<&UnitTiming>,
     expect: (&str, u32, &str, usize),
     source: &str,
-) -> Result<()> {
+) -> Result<(), String> {
     let (method, seed, pattern, n) = expect;
-    let redo = || {
-        format!(
-            "remove {} (and its .json) or pass --redo-stale to evaluate it again, or choose another --out",
-            file.display()
-        )
-    };
     if rows.len() != n || rows.iter().any(|r| r.method != method || r.seed != seed || r.pattern != pattern) {
-        bail!(
-            "{} holds {} episodes of another protocol (this one has {n} of {method}, seed {seed}, {pattern}): {}",
+        return Err(format!(
+            "{} holds {} episodes of another protocol (this one has {n} of {method}, seed {seed}, {pattern})",
             file.display(),
             rows.len(),
-            redo()
-        );
+        ));
     }
-    if let Some(found) = timing.and_then(|t| t.source.as_deref()) {
-        if found != source {
-            bail!("{} was evaluated with another {method} ({found}, now {source}): {}", file.display(), redo());
+    match timing.and_then(|t| t.source.as_deref()) {
+        Some(found) if found != source => {
+            Err(format!("{} was evaluated with another {method} ({found}, now {source})", file.display()))
         }
+        _ => Ok(()),
     }
-    Ok(())
 }
 
 pub fn write_csv(path: &Path, rows: &[Row]) -> Result<()> {
@@ -316,8 +309,11 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quie
                             continue;
                         }
                         // --redo-stale: the unit is run below and overwritten
-                        Err(e) if redo_stale => eprintln!("{e:#}: evaluating it again (--redo-stale)"),
-                        Err(e) => return Err(e),
+                        Err(why) if redo_stale => eprintln!("{why}: evaluating it again (--redo-stale)"),
+                        Err(why) => bail!(
+                            "{why}: remove {} (and its .json) or pass --redo-stale to evaluate it again, or choose another --out",
+                            file.display()
+                        ),
                     }
                 }
                 let mut slots = Slots::default();
@@ -655,10 +651,10 @@ mod tests {
         // units from before sources were recorded are trusted
         check_unit(f, &rows, None, ("m", 0, "arc", 4), "policy:01").unwrap();
         check_unit(f, &rows, Some(&timing(None)), ("m", 0, "arc", 4), "policy:01").unwrap();
-        let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02").unwrap_err().to_string();
-        assert!(err.contains("another m") && err.contains("policy:01") && err.contains("remove"), "{err}");
+        let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02").unwrap_err();
+        assert!(err.contains("another m") && err.contains("policy:01"), "{err}");
         for expect in [("m", 0, "arc", 8), ("m", 1, "arc", 4), ("m", 0, "oval", 4), ("n", 0, "arc", 4)] {
-            let err = check_unit(f, &rows, Some(&ok), expect, "policy:01").unwrap_err().to_string();
+            let err = check_unit(f, &rows, Some(&ok), expect, "policy:01").unwrap_err();
             assert!(err.contains("another protocol"), "{err}");
         }
         let dir = std::env::temp_dir().join(format!("grasparl_fp_{}", std::process::id()));
