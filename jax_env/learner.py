@@ -63,24 +63,42 @@ class LearnerConfig:
 
 
 class Network(nn.Module):
-    """Policy and value heads over a shared core; `carry` is the LSTM state or the history."""
+    """Policy and value heads over a shared core; `carry` is the LSTM state or the history.
+    Three parts, so that a replayed segment runs only the recurrence step by step: `encode`
+    (the LSTM's input embedding) and `heads` are applied to all `T x B` rows at once."""
     act_dim: int
     cfg: LearnerConfig
 
-    @nn.compact
-    def __call__(self, carry: Any, obs: jax.Array) -> tuple[Any, jax.Array, jax.Array]:
+    def setup(self) -> None:
+        c = self.cfg
+        if c.network == "lstm":
+            self.embed = nn.Dense(c.hidden[0])
+            self.lstm = nn.OptimizedLSTMCell(c.lstm_units)
+        self.pi = [nn.Dense(h) for h in c.hidden]      # parameters pi_0, pi_1, ...
+        self.v = [nn.Dense(h) for h in c.hidden]
+        self.pi_out = nn.Dense(2 * self.act_dim, kernel_init=nn.initializers.orthogonal(0.01))
+        self.v_out = nn.Dense(1)
+
+    def encode(self, obs: jax.Array) -> jax.Array:
+        return nn.tanh(self.embed(obs)) if self.cfg.network == "lstm" else obs
+
+    def recur(self, carry: Any, x: jax.Array) -> tuple[Any, jax.Array]:
         if self.cfg.network == "lstm":
-            x = nn.tanh(nn.Dense(self.cfg.hidden[0], name="embed")(obs))
-            carry, x = nn.OptimizedLSTMCell(self.cfg.lstm_units, name="lstm")(carry, x)
-        else:
-            carry = jnp.concatenate([carry[..., 1:, :], obs[..., None, :]], axis=-2)
-            x = carry.reshape(carry.shape[:-2] + (-1,))
+            return self.lstm(carry, x)
+        carry = jnp.concatenate([carry[..., 1:, :], x[..., None, :]], axis=-2)
+        return carry, carry.reshape(carry.shape[:-2] + (-1,))
+
+    def heads(self, x: jax.Array) -> tuple[jax.Array, jax.Array]:
         pi, v = x, x
-        for i, h in enumerate(self.cfg.hidden):
-            pi = nn.tanh(nn.Dense(h, name=f"pi_{i}")(pi))
-            v = nn.tanh(nn.Dense(h, name=f"v_{i}")(v))
-        dist = nn.Dense(2 * self.act_dim, name="pi_out", kernel_init=nn.initializers.orthogonal(0.01))(pi)
-        value = nn.Dense(1, name="v_out")(v)[..., 0]
+        for dense in self.pi:
+            pi = nn.tanh(dense(pi))
+        for dense in self.v:
+            v = nn.tanh(dense(v))
+        return self.pi_out(pi), self.v_out(v)[..., 0]
+
+    def __call__(self, carry: Any, obs: jax.Array) -> tuple[Any, jax.Array, jax.Array]:
+        carry, x = self.recur(carry, self.encode(obs))
+        dist, value = self.heads(x)
         return carry, dist, value
 
 
@@ -160,15 +178,18 @@ def act(st: LearnerState, carry: Any, obs: jax.Array, done_prev: jax.Array, key:
 
 
 def _replay(st: LearnerState, params: Any, seg: Segment) -> tuple[jax.Array, jax.Array]:
-    """Distribution parameters and values of a segment, re-run from its initial carry."""
-    def step(carry, x):
-        obs, done = x
-        carry = _reset(carry, done)
-        carry, dp, v = st.net.apply({"params": params}, carry, _norm(st, obs))
-        return carry, (dp, v)
+    """Distribution parameters and values of a segment, re-run from its initial carry: the
+    recurrence in a scan, the embedding and heads over the whole `[T, B]` block (large matmuls
+    instead of T small ones, forward and backward)."""
+    v = {"params": params}
+    x = st.net.apply(v, _norm(st, seg.obs), method=Network.encode)
 
-    _, (dp, v) = jax.lax.scan(step, seg.carry0, (seg.obs, seg.done_prev))
-    return dp, v
+    def step(carry, xs):
+        x_t, done = xs
+        return st.net.apply(v, _reset(carry, done), x_t, method=Network.recur)
+
+    _, h = jax.lax.scan(step, seg.carry0, (x, seg.done_prev))
+    return st.net.apply(v, h, method=Network.heads)
 
 
 def _loss(params: Any, st: LearnerState, seg: Segment, adv: jax.Array, target: jax.Array, key: jax.Array):
