@@ -8,6 +8,7 @@ C=runs/s23_fast/candidates; P=runs/s23_fast/policies
 METHODS=${METHODS:-fast_mover_selected}
 SEL="--policy fast_mover_selected=$C/00000330/seed0.safetensors,$C/00000330/seed1.safetensors,$C/00000330/seed2.safetensors"
 FT="--policy fast_mover=$P/robot_seed0.safetensors,$P/robot_seed1.safetensors,$P/robot_seed2.safetensors"
+case ",$METHODS," in *,fast_mover_selected,*) ;; *) SEL="" ;; esac
 case ",$METHODS," in *,fast_mover,*) SEL="$SEL $FT" ;; esac
 .venv/bin/grasparl eval --methods $METHODS $SEL \
   --patterns arc,oval,random_waypoint,random_action --speed-ratios 0.1:1.0 --objects all \
