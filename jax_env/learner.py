@@ -181,15 +181,15 @@ def _replay(st: LearnerState, params: Any, seg: Segment) -> tuple[jax.Array, jax
     """Distribution parameters and values of a segment, re-run from its initial carry: the
     recurrence in a scan, the embedding and heads over the whole `[T, B]` block (large matmuls
     instead of T small ones, forward and backward)."""
-    v = {"params": params}
-    x = st.net.apply(v, _norm(st, seg.obs), method=Network.encode)
+    variables = {"params": params}
+    x = st.net.apply(variables, _norm(st, seg.obs), method=Network.encode)
 
     def step(carry, xs):
         x_t, done = xs
-        return st.net.apply(v, _reset(carry, done), x_t, method=Network.recur)
+        return st.net.apply(variables, _reset(carry, done), x_t, method=Network.recur)
 
     _, h = jax.lax.scan(step, seg.carry0, (x, seg.done_prev))
-    return st.net.apply(v, h, method=Network.heads)
+    return st.net.apply(variables, h, method=Network.heads)
 
 
 def _loss(params: Any, st: LearnerState, seg: Segment, adv: jax.Array, target: jax.Array, key: jax.Array):
