@@ -64,6 +64,12 @@ class EnvConfig:
     mover_area_low: tuple[float, float] = (0.25, -0.45)
     mover_area_high: tuple[float, float] = (0.55, 0.45)
     mover_yaw_rate: float = 0.75      # rad/s at speed ratio 1
+    # A learned mover's `[x, y]`: "velocity" (SPEC §1: the plate's velocity over its speed bound)
+    # or "heading" (a direction only; the plate always moves at its bound, as the scripted
+    # patterns do). Learned movers with "velocity" drove the plate at 0.69-0.76 of the bound
+    # against 0.99-1.00 for the scripted train patterns (docs/results/cpu_s23), so their robots
+    # trained on slower plates than vanilla RL's at the same speed ratio. Scripted movers ignore it.
+    mover_action: str = "velocity"
     speed_ratio_low: float = 0.0      # speed ratio sampled uniformly in (low, high]
     speed_ratio_high: float = 0.5
     test_rotation: bool = False       # Gaussian delta-yaw per step (test) instead of constant (train)
@@ -152,6 +158,8 @@ class EnvConfig:
             raise ValueError("env.target_yaw must be in (0, 3.2] rad")
         if not -3.2 <= self.target_yaw_offset <= 3.2:
             raise ValueError("env.target_yaw_offset must be in [-3.2, 3.2] rad")
+        if self.mover_action not in ("velocity", "heading"):
+            raise ValueError(f"env.mover_action must be 'velocity' or 'heading', got {self.mover_action!r}")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
         if self.mover_reward == "zero_sum" and self.mover_r_success != 0.0:

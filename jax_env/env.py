@@ -146,6 +146,8 @@ class Env:
                 xy, yaw = game.plate_pose(g.qpos, self.layout)
                 mst, am = movers.act(g.mover, xy, yaw, g.t, self.cfg, self.traj)
                 g = g.replace(mover=mst)
+            else:
+                am = game.learned_mover_action(self.cfg, am)
             return game.controls(self.statics, g, ar, am)
         am = a_mover if a_mover is not None else jnp.zeros((a_robot.shape[0], 3))
         return jax.vmap(one)(gm, a_robot, am)

@@ -161,6 +161,17 @@ def _clip_norm(v: jax.Array, n: float | jax.Array) -> jax.Array:
 
 
 # ----------------------------------------------------------------------------- actions
+def learned_mover_action(cfg: EnvConfig, a_mover: jax.Array) -> jax.Array:
+    """A learned mover's action as the velocity action `controls` takes (EnvConfig.mover_action):
+    with "heading" its `[x, y]` is a direction, scaled to the speed bound (zero stays zero)."""
+    a_mover = jnp.clip(jnp.nan_to_num(a_mover), -1.0, 1.0)
+    if cfg.mover_action == "velocity":
+        return a_mover
+    d = a_mover[..., :2]
+    d = d / (jnp.linalg.norm(d, axis=-1, keepdims=True) + 1e-6)
+    return jnp.concatenate([d, a_mover[..., 2:]], axis=-1)
+
+
 def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tuple[Game, jax.Array]:
     """Turns both agents' actions into actuator controls (and the new commanded pose).
 

@@ -397,3 +397,28 @@ def test_a_policy_is_read_with_its_own_action_keys(native_env):
     np.testing.assert_allclose(env.robot_action(gm, a(1.0), reading), env.robot_action(gm, a(0.5)), atol=1e-5)
     with pytest.raises(ValueError, match="target_yaw"):
         cfg.with_action_reading({"target_yaw": 0.0})
+
+
+def test_a_heading_mover_drives_the_plate_at_its_bound_and_scripted_movers_ignore_it(native_env):
+    from jax_env.env import Env
+    heading = Env(dataclasses.replace(native_env.cfg, mover_action="heading"), backend="native")
+    cells = native_env.cells(3).replace(ratio_lo=jnp.full(3, 0.3), ratio_hi=jnp.full(3, 0.3))
+    a_r = jnp.zeros((3, 5))
+    a_m = jnp.array([[0.1, 0.0, 0.2], [0.0, -0.01, 0.0], [0.0, 0.0, -0.5]])  # slow, slower, none
+    for env in (native_env, heading):
+        s = env.reset(jax.random.key(0), cells=cells)
+        v_max = np.asarray(s.game.ratio) * env.cfg.robot_speed
+        _, ctrl = env._pre(s.game, a_r, a_m, False)
+        speed = np.linalg.norm(np.asarray(ctrl)[:, -3:-1], axis=1)
+        if env is heading:  # a direction at the bound; no direction, no motion; yaw as given
+            np.testing.assert_allclose(speed[:2], v_max[:2], rtol=1e-4)
+            assert speed[2] == 0.0
+        else:
+            np.testing.assert_allclose(speed[:2], [0.1 * v_max[0], 0.01 * v_max[1]], rtol=1e-4)
+        np.testing.assert_allclose(np.asarray(ctrl)[:, -1], np.asarray(a_m[:, 2]) * 0.3 * env.cfg.mover_yaw_rate,
+                                   rtol=1e-5)
+        # the scripted patterns move the same under either setting
+        _, scripted = env._pre(s.game, a_r, None, True)
+        if env is native_env:
+            ref = np.asarray(scripted)
+    np.testing.assert_allclose(np.asarray(scripted), ref, rtol=1e-6, atol=1e-7)
