@@ -114,7 +114,7 @@ def _after(c: Carry, acted: tuple, s: State, train_mover: bool) -> tuple[Carry, 
     out = {"obs_r": g.obs_robot, "obs_m": g.obs_mover, "done_prev": c.done_prev, "robot": ro,
            "mover": mo if train_mover else None,
            "r_r": ng.reward_robot, "r_m": ng.reward_mover, "term": ng.terminated, "trunc": ng.truncated,
-           "success": ng.success & done, "done": done, "length": jnp.where(done, s.final_t, 0),
+           "success": ng.success & done, "fell": ng.fell & done, "done": done, "length": jnp.where(done, s.final_t, 0),
            "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0),
            "diverged": ng.diverged}
     nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
@@ -138,7 +138,10 @@ def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0:
                                 terminated=o["term"], truncated=o["trunc"], carry0=c0.mover, bootstrap=mb["value"])
     n_done = o["done"].sum()
     episodes = jnp.maximum(n_done, 1)
+    # fall_rate: adversarially trained robots knock the object off 2-3x as often as vanilla RL's
+    # in evaluation (docs/results/cpu_s23), so training logs it too
     stats = {"episodes": n_done, "success_rate": o["success"].sum() / episodes,
+             "fall_rate": o["fell"].sum() / episodes,
              "episode_length": o["length"].sum() / episodes,
              "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
              "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean(),

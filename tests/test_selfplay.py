@@ -31,6 +31,7 @@ def test_adversarial_rollout_and_update_on_the_mjx_game():
     dp = np.asarray(seg_r.done_prev)
     assert dp[0].all() and dp[6].all() and not dp[1:6].any()
     assert int(stats["episodes"]) == B and float(stats["episode_length"]) == 6.0
+    assert float(stats["fall_rate"]) == 0.0  # both ended at the step limit, 6 steps from the object
     assert np.all(np.isfinite(np.asarray(seg_r.reward))) and np.all(np.isfinite(np.asarray(seg_m.reward)))
     robot2, m_r = learner.update(robot, seg_r, jax.random.key(4), 0.96)
     mover2, m_m = learner.update(mover, seg_m, jax.random.key(5), 0.99)
