@@ -89,9 +89,9 @@ class Env:
             raise ValueError(f"unknown backend {backend!r}; choose 'mjx' or 'native'")
         self._reset_j = jax.jit(self._reset_game)
         if backend == "mjx":
-            self._step_j = jax.jit(self._step_mjx, static_argnames=("scripted",))
+            self._step_j = jax.jit(self._step_mjx, static_argnames=("scripted", "scripted_slots"))
         else:
-            self._pre_j = jax.jit(self._pre, static_argnames=("scripted",))
+            self._pre_j = jax.jit(self._pre, static_argnames=("scripted", "scripted_slots"))
             self._post_j = jax.jit(self._post)
 
     # ------------------------------------------------------------------ cells and reset
@@ -140,17 +140,28 @@ class Env:
                      final_t=gm.t)
 
     # ------------------------------------------------------------------ step
-    def _pre(self, gm: game.Game, a_robot: jax.Array, a_mover: jax.Array | None, scripted: bool):
-        def one(g, ar, am):
-            if scripted:
+    def _pre(self, gm: game.Game, a_robot: jax.Array, a_mover: jax.Array | None, scripted: bool,
+             scripted_slots: int = 0):
+        """Controls of both agents. `scripted`: every slot's mover is its scripted pattern;
+        otherwise `a_mover` is a learned mover's, except in the first `scripted_slots` slots,
+        which keep their scripted patterns (the mixed opponent of `run.scripted_share`)."""
+        B = a_robot.shape[0]
+        mixed = not scripted and scripted_slots > 0
+
+        def one(g, ar, am, own):
+            if scripted or mixed:
                 xy, yaw = game.plate_pose(g.qpos, self.layout)
-                mst, am = movers.act(g.mover, xy, yaw, g.t, self.cfg, self.traj)
+                mst, sa = movers.act(g.mover, xy, yaw, g.t, self.cfg, self.traj)
                 g = g.replace(mover=mst)
+            if scripted:
+                am = sa
             else:
                 am = game.learned_mover_action(self.cfg, am)
+                if mixed:
+                    am = jnp.where(own, sa, am)
             return game.controls(self.statics, g, ar, am)
-        am = a_mover if a_mover is not None else jnp.zeros((a_robot.shape[0], 3))
-        return jax.vmap(one)(gm, a_robot, am)
+        am = a_mover if a_mover is not None else jnp.zeros((B, 3))
+        return jax.vmap(one)(gm, a_robot, am, jnp.arange(B) < scripted_slots)
 
     def robot_action(self, gm: game.Game, a_robot: jax.Array, reading: EnvConfig | None = None) -> jax.Array:
         """A learned robot's action as the velocity action `step` takes (EnvConfig.robot_action),
@@ -176,18 +187,21 @@ class Env:
         new = new.replace(key=jax.vmap(lambda k: jax.random.split(k)[1])(gm.key))
         return new, gm.obs_robot, gm.obs_mover, gm.t
 
-    def _step_mjx(self, s: State, a_robot, a_mover, scripted: bool) -> State:
-        gm, ctrl = self._pre(s.game, a_robot, a_mover, scripted)
+    def _step_mjx(self, s: State, a_robot, a_mover, scripted: bool, scripted_slots: int = 0) -> State:
+        gm, ctrl = self._pre(s.game, a_robot, a_mover, scripted, scripted_slots)
         phys, qpos, qvel, c_any, c_last = jax.vmap(self.backend.step_one)(s.phys, ctrl, gm.obj_id)
         new, fo_r, fo_m, ft = self._post(gm, qpos, qvel, c_any, c_last)
         phys = jax.vmap(self.backend.reset_where_one)(_done(new), phys, new.qpos)
         return State(game=new, phys=phys, final_obs_robot=fo_r, final_obs_mover=fo_m, final_t=ft)
 
-    def step(self, s: State, a_robot: jax.Array, a_mover: jax.Array | None = None) -> State:
+    def step(self, s: State, a_robot: jax.Array, a_mover: jax.Array | None = None,
+             scripted_slots: int = 0) -> State:
+        """`a_mover=None`: scripted movers in every slot; else a learned mover's actions, which
+        the first `scripted_slots` slots ignore for their scripted patterns."""
         scripted = a_mover is None
         if self.backend.name == "mjx":
-            return self._step_j(s, a_robot, a_mover, scripted=scripted)
-        gm, ctrl = self._pre_j(s.game, a_robot, a_mover, scripted=scripted)
+            return self._step_j(s, a_robot, a_mover, scripted=scripted, scripted_slots=scripted_slots)
+        gm, ctrl = self._pre_j(s.game, a_robot, a_mover, scripted=scripted, scripted_slots=scripted_slots)
         phys, qpos, qvel, c_any, c_last = self.backend.step(s.phys, np.asarray(ctrl), np.asarray(gm.obj_id))
         new, fo_r, fo_m, ft = self._post_j(gm, qpos, qvel, c_any, c_last)
         phys = self.backend.reset_where(np.asarray(_done(new)), phys, np.asarray(new.qpos, np.float64))

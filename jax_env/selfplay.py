@@ -123,8 +123,10 @@ def _after(c: Carry, acted: tuple, s: State, train_mover: bool) -> tuple[Carry, 
 
 
 def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0: Carry, c_end: Carry,
-            o: dict, key: jax.Array, train_mover: bool):
-    """Both agents' segments (time major) and the rollout statistics from the stacked steps."""
+            o: dict, key: jax.Array, train_mover: bool, scripted_slots: int = 0):
+    """Both agents' segments (time major) and the rollout statistics from the stacked steps.
+    The mover's segment leaves out the first `scripted_slots` environments: their plates followed
+    scripted patterns, not its actions, so they are no experience of its own."""
     k_b = jax.random.fold_in(key, 1)
     _, rb = learner.act(robot, c_end.robot, c_end.env.game.obs_robot, c_end.done_prev, k_b)
     seg_r = learner.Segment(obs=o["obs_r"], done_prev=o["done_prev"], raw=o["robot"]["raw"], logp=o["robot"]["logp"],
@@ -133,9 +135,12 @@ def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0:
     seg_m = None
     if mover is not None and train_mover:
         _, mb = learner.act(mover, c_end.mover, c_end.env.game.obs_mover, c_end.done_prev, k_b)
-        seg_m = learner.Segment(obs=o["obs_m"], done_prev=o["done_prev"], raw=o["mover"]["raw"],
-                                logp=o["mover"]["logp"], value=o["mover"]["value"], reward=o["r_m"],
-                                terminated=o["term"], truncated=o["trunc"], carry0=c0.mover, bootstrap=mb["value"])
+        k = scripted_slots
+        own = lambda x: x[:, k:]          # [T, B, ...] -> the mover's own environments
+        seg_m = learner.Segment(obs=own(o["obs_m"]), done_prev=own(o["done_prev"]), raw=own(o["mover"]["raw"]),
+                                logp=own(o["mover"]["logp"]), value=own(o["mover"]["value"]), reward=own(o["r_m"]),
+                                terminated=own(o["term"]), truncated=own(o["trunc"]),
+                                carry0=jax.tree.map(lambda x: x[k:], c0.mover), bootstrap=mb["value"][k:])
     n_done = o["done"].sum()
     episodes = jnp.maximum(n_done, 1)
     # fall_rate: adversarially trained robots knock the object off 2-3x as often as vanilla RL's
@@ -146,24 +151,29 @@ def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0:
              "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
              "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean(),
              "diverged": o["diverged"].sum()}
+    if mover is not None and scripted_slots > 0:
+        # the robot against the learned mover alone (success_rate mixes in the scripted slots)
+        k = scripted_slots
+        stats["success_rate_mover"] = o["success"][:, k:].sum() / jnp.maximum(o["done"][:, k:].sum(), 1)
     return seg_r, seg_m, stats
 
 
 def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry,
-            key: jax.Array, steps: int, train_mover: bool = True
+            key: jax.Array, steps: int, train_mover: bool = True, scripted_slots: int = 0
             ) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
     """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend).
-    `train_mover=False` (a frozen mover) skips the mover's segment."""
+    `train_mover=False` (a frozen mover) skips the mover's segment; with a mover, the first
+    `scripted_slots` environments keep their scripted patterns (`Env.step`)."""
     if env.backend.name != "mjx":
         raise ValueError("rollout runs on the MJX backend (inside lax.scan); see NativeRollout")
 
     def step(c: Carry, k):
         acted, a_r, a_m = _act(env, robot, mover, c, k)
-        s = env._step_mjx(c.env, a_r, a_m, scripted=mover is None)
+        s = env._step_mjx(c.env, a_r, a_m, scripted=mover is None, scripted_slots=scripted_slots)
         return _after(c, acted, s, train_mover)
 
     c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
-    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover)
+    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover, scripted_slots)
     return c_end, seg_r, seg_m, stats
 
 
@@ -173,14 +183,14 @@ class NativeRollout:
     game logic and the segments are those of `rollout`. The carry's physics state stays numpy
     (float64), outside every jitted function."""
 
-    def __init__(self, env: Env, train_mover: bool):
+    def __init__(self, env: Env, train_mover: bool, scripted_slots: int = 0):
         if env.backend.name != "native":
             raise ValueError("NativeRollout needs the native backend")
         self.env = env
 
         def act(robot, mover, c, k):
             acted, a_r, a_m = _act(env, robot, mover, c, k)
-            gm, ctrl = env._pre(c.env.game, a_r, a_m, scripted=mover is None)
+            gm, ctrl = env._pre(c.env.game, a_r, a_m, scripted=mover is None, scripted_slots=scripted_slots)
             return acted, gm, ctrl
 
         def post(c, acted, gm, qpos, qvel, c_any, c_last):
@@ -190,7 +200,7 @@ class NativeRollout:
 
         self._act = jax.jit(act)
         self._post = jax.jit(post)
-        self._finish = jax.jit(lambda r, m, c0, c1, o, k: _finish(r, m, c0, c1, o, k, train_mover))
+        self._finish = jax.jit(lambda r, m, c0, c1, o, k: _finish(r, m, c0, c1, o, k, train_mover, scripted_slots))
 
     def __call__(self, robot, mover, c: Carry, key: jax.Array, steps: int):
         phys = c.env.phys

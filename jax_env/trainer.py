@@ -36,7 +36,7 @@ from .env import Env
 from .learner import LearnerConfig, LearnerState
 
 TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
-                "distributed", "backend"}
+                "distributed", "backend", "scripted_share"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]
@@ -169,6 +169,12 @@ class Trainer:
             raise ValueError("batch, unroll and seeds must be positive")
         if len(self.augment) != 3 or self.augment[0] < 0 or min(self.augment[1:]) < 1:
             raise ValueError("augment is [max_delay >= 0, max_hold >= 1, max_repeat >= 1]")
+        # the mixed opponent: in phases with a mover, this share of each seed's environments (the
+        # first ones) keeps the scripted train patterns; the mover learns from the others only
+        share = float(cfg.get("scripted_share", 0.0))
+        self.scripted_slots = int(round(share * self.batch))
+        if not 0.0 <= share < 1.0 or self.scripted_slots >= self.batch:
+            raise ValueError("scripted_share must be in [0, 1) and leave the mover at least one environment")
         # "mjx": everything inside jit on any device; "native": MuJoCo's C physics on the CPU cores
         # (selfplay.NativeRollout), the learners still in JAX
         self.backend = str(cfg.get("backend", "mjx"))
@@ -238,7 +244,7 @@ class Trainer:
         train_mover = phase == "adversarial"
         robot = learner.set_learning_rate(robot, lr_r)
         carry, seg_r, seg_m, stats = selfplay.rollout(self.env, robot, mover, carry, k_roll, self.unroll,
-                                                      train_mover=train_mover)
+                                                      train_mover=train_mover, scripted_slots=self.scripted_slots)
         robot, mover, metrics = self._learn(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
                                             train_mover)
         return robot, mover, carry, metrics
@@ -264,7 +270,7 @@ class Trainer:
         jitted update of every seed at once, with the keys and the update of `_iterate_one`."""
         train_mover = self.phase == "adversarial"
         if train_mover not in self._native:
-            self._native[train_mover] = selfplay.NativeRollout(self.env, train_mover)
+            self._native[train_mover] = selfplay.NativeRollout(self.env, train_mover, self.scripted_slots)
         roll = self._native[train_mover]
         movers = self._mover_of(self.phase)
         ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)

@@ -81,6 +81,38 @@ def test_native_rollout_matches_the_mjx_rollout():
     assert int(s_j["episodes"]) == int(s_n["episodes"]) == B
 
 
+def test_a_mixed_opponent_keeps_scripted_slots_out_of_the_movers_segment():
+    """`scripted_slots=1` (run.scripted_share): slot 0's plate follows its scripted pattern
+    exactly as in a rollout without a mover, the other slots are the learned mover's exactly as
+    in a rollout without scripted slots, and the mover's segment holds only those."""
+    cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
+    B, T = 3, 8
+    env = Env(EnvConfig(max_steps=6), backend="native")
+    robot = learner.init(jax.random.key(0), cfg, 37, 5)
+    mover = learner.init(jax.random.key(1), cfg, 40, 3)
+    s = env.reset(jax.random.key(2), batch=B)
+    out = {}
+    for name, m, k in (("mixed", mover, 1), ("learned", mover, 0), ("scripted", None, 0)):
+        c = selfplay.init_carry(s, robot, m)
+        out[name] = selfplay.NativeRollout(env, train_mover=m is not None, scripted_slots=k)(
+            robot, m, c, jax.random.key(3), T)
+    _, r_mix, m_mix, st_mix = out["mixed"]
+    _, r_learned, m_learned, _ = out["learned"]
+    _, r_scripted, _, _ = out["scripted"]
+    assert m_mix.obs.shape == (T, B - 1, 40) and m_mix.bootstrap.shape == (B - 1,)
+    assert jax.tree.map(lambda x: x.shape[0], m_mix.carry0) == (B - 1, B - 1)
+    # equal up to float32 rounding (differently compiled functions); the two movers by more than 1e-4
+    same = functools.partial(np.testing.assert_allclose, rtol=0, atol=1e-6)
+    same(np.asarray(r_mix.obs[:, 0]), np.asarray(r_scripted.obs[:, 0]))
+    same(np.asarray(r_mix.obs[:, 1:]), np.asarray(r_learned.obs[:, 1:]))
+    assert np.abs(np.asarray(r_learned.obs[:, 0] - r_scripted.obs[:, 0])).max() > 1e-4
+    for f in ("obs", "raw", "logp", "reward", "done_prev"):
+        same(np.asarray(getattr(m_mix, f)), np.asarray(getattr(m_learned, f))[:, 1:])
+    assert "success_rate_mover" in st_mix
+    mover2, m = learner.update(mover, m_mix, jax.random.key(4), 0.9)
+    assert all(np.isfinite(float(v)) for v in m.values())
+
+
 def test_the_seed_flat_evaluation_gives_each_slot_its_own_seeds_policy(native_env):
     """evaluate(seeds=S) steps S copies of the slots as one flat batch, slot-major (entry i*S + s
     is slot i under seed s): each entry's action and carry are those of its own seed's policy."""

@@ -648,7 +648,7 @@ fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distr
     let f = &cfg.finetune;
     let mut c = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
         "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
-        "augment": [f.max_delay, f.max_hold, f.max_repeat]});
+        "augment": [f.max_delay, f.max_hold, f.max_repeat], "scripted_share": cfg.run.scripted_share});
     if let Some(d) = dist {
         c["distributed"] = json!({"coordinator": d.coordinator, "processes": d.processes, "process_id": d.process_id});
     }

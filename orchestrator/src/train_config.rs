@@ -52,6 +52,10 @@ pub struct RunConfig {
     pub devices: u32,
     /// Where the training physics runs (`mjx` or `native`).
     pub backend: Physics,
+    /// The mixed opponent (adversarial mode): this share of each seed's environments keeps the
+    /// scripted train patterns in both phases with a mover; the mover learns from the rest only.
+    /// 0 is the paper's game (every plate moved by the mover).
+    pub scripted_share: f64,
 }
 
 impl Default for RunConfig {
@@ -66,6 +70,7 @@ impl Default for RunConfig {
             checkpoint_minutes: 5.0,
             devices: 0,
             backend: Physics::Mjx,
+            scripted_share: 0.0,
         }
     }
 }
@@ -389,6 +394,18 @@ impl TrainConfig {
             "must divide the batch (0: all local devices)",
         );
         bad("run", "checkpoint_minutes", r.checkpoint_minutes > 0.0, "must be positive");
+        bad(
+            "run",
+            "scripted_share",
+            (0.0..1.0).contains(&r.scripted_share) && (r.scripted_share * r.batch as f64).round() < r.batch as f64,
+            "must be in [0, 1) and leave the mover at least one environment",
+        );
+        bad(
+            "run",
+            "scripted_share",
+            r.scripted_share == 0.0 || r.mode == Mode::Adversarial,
+            "mixes scripted and learned movers: needs mode = \"adversarial\"",
+        );
         bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
         bad("schedule", "gamma_start", (0.0..1.0).contains(&s.gamma_start), "must be in [0, 1)");
         bad("schedule", "gamma_max", s.gamma_max >= s.gamma_start && s.gamma_max < 1.0, "must be in [gamma_start, 1)");
@@ -475,6 +492,12 @@ mod tests {
         assert!(err.contains("test pattern") && err.contains("line 2"), "{err}");
         // the scripted mode's finetuning: a low-rate tail against its own scripted movers
         assert!(TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nfinetune_env_steps = 5\n").is_ok());
+        // the mixed opponent: a share of the environments below one, in the adversarial mode only
+        assert!(TrainConfig::parse(p, "[run]\nscripted_share = 0.5\n").is_ok());
+        let err = TrainConfig::parse(p, "[run]\nscripted_share = 1.0\n").unwrap_err();
+        assert!(err.contains("run.scripted_share") && err.contains("line 2"), "{err}");
+        let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\nscripted_share = 0.5\n").unwrap_err();
+        assert!(err.contains("adversarial") && err.contains("line 3"), "{err}");
     }
 
     #[test]
