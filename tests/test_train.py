@@ -209,11 +209,12 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
 
 def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path):
     """`run.backend = "native"` (MuJoCo's C engine stepped from Python, learners in JAX): the
-    smoke run goes through training, selection and finetuning to its policies, and
-    `bench train --backend native` prints the figures of that path."""
+    smoke run goes through training (its first 3 iterations a scripted warm-up), selection and
+    finetuning to its policies, and `bench train --backend native` prints the figures of that path."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
     text += "\n[finetune]\nkeep_better = true\n"
-    text = text.replace("finetune_env_steps = 128", "finetune_env_steps = 128\nmover_learning_rate = 2e-3", 1)
+    text = text.replace("finetune_env_steps = 128",
+                        "finetune_env_steps = 128\nmover_learning_rate = 2e-3\nwarmup_env_steps = 96", 1)
     cfg = tmp_path / "smoke_native.toml"
     cfg.write_text(text)
     r = _run(["train", "--config", str(cfg), "--out", str(tmp_path / "run"), "--quiet", "--json"])
@@ -226,7 +227,14 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in its)
     # the mover's own rate while it learns; the pool opponent of finetuning is frozen
-    assert [m["lr_mover"] for m in its] == [2e-3] * 8 + [0.0] * 4 and {m["lr_robot"] for m in its} == {1e-3, 1e-4}
+    assert [m["lr_mover"] for m in its] == [0.0] * 3 + [2e-3] * 5 + [0.0] * 4
+    assert {m["lr_robot"] for m in its} == {1e-3, 1e-4}
+    # the scripted warm-up (3 x 32 env steps): scripted plates, no mover update, no pool snapshot
+    # (snapshot_every = 2: iteration 2 is the warm-up's, 4, 6 and 8 the mover's)
+    assert [m.get("warmup", False) for m in its] == [True] * 3 + [False] * 9
+    assert ["mover_policy_loss" in m for m in its[:8]] == [False] * 3 + [True] * 5
+    pool = json.loads((tmp_path / "run" / "state.json").read_text())["pools"][0]
+    assert pool["next_id"] == 3 and [m["iteration"] for m in pool["members"]] == [4, 6, 8]
     # [finetune] keep_better: the finetuned robot and the selected candidate were
     # scored on the same fresh episodes, the better one (ties: finetuned) is the shipped policy, and
     # a discarded finetuned robot is kept beside it

@@ -150,8 +150,6 @@ impl<'py> Run<'py> {
         }
     }
 
-    /// Environment steps of one seed per iteration (the run's step counter: every seed of a
-    /// `--seeds` run trains for the configured steps).
     /// The learners a checkpoint holds (a scripted run has no mover).
     fn agents(&self) -> &'static [&'static str] {
         if self.cfg.run.mode == Mode::Adversarial {
@@ -166,6 +164,8 @@ impl<'py> Run<'py> {
         self.dir.join("candidates").join(dir).join(format!("{}.safetensors", seed_dir(i)))
     }
 
+    /// Environment steps of one seed per iteration (the run's step counter: every seed of a
+    /// `--seeds` run trains for the configured steps).
     fn per_iter(&self) -> u64 {
         self.cfg.run.batch as u64 * self.cfg.run.unroll as u64
     }
@@ -184,6 +184,23 @@ impl<'py> Run<'py> {
     /// schedule without its pool opponents).
     fn plays_pool(&self, phase: Phase) -> bool {
         phase == Phase::Finetune && self.cfg.run.mode == Mode::Adversarial
+    }
+
+    /// Whether the iteration that starts at `env_steps` of the training phase belongs to the
+    /// scripted warm-up (`schedule.warmup_env_steps`, adversarial mode).
+    fn warming_up(&self, phase: Phase, env_steps: u64) -> bool {
+        phase == Phase::Train && self.cfg.run.mode == Mode::Adversarial && env_steps < self.cfg.schedule.warmup_env_steps
+    }
+
+    /// The Python trainer's phase for `phase` at `env_steps`: its scripted movers, the learning
+    /// mover or the frozen pool opponents.
+    fn py_phase(&self, phase: Phase, env_steps: u64) -> &'static str {
+        match (phase, self.cfg.run.mode) {
+            (_, Mode::Scripted) => "scripted",
+            (Phase::Finetune, Mode::Adversarial) => "finetune",
+            _ if self.warming_up(phase, env_steps) => "scripted",
+            (_, Mode::Adversarial) => "adversarial",
+        }
     }
 
     fn wall(&self) -> f64 {
@@ -305,11 +322,7 @@ impl<'py> Run<'py> {
             (_, Mode::Adversarial) => (sched.learning_rate, sched.mover_lr()),
         };
         let pool_opponents = self.plays_pool(phase);
-        let py_phase = match (phase, self.cfg.run.mode) {
-            (_, Mode::Scripted) => "scripted",
-            (Phase::Finetune, Mode::Adversarial) => "finetune",
-            (_, Mode::Adversarial) => "adversarial",
-        };
+        let mut py_phase = self.py_phase(phase, self.st.env_steps);
         self.t.start(py_phase, self.st.env_steps)?;
         let bar = self.progress(phase, iters * self.per_iter());
         bar.set_position(self.st.iteration * self.per_iter());
@@ -321,6 +334,13 @@ impl<'py> Run<'py> {
                 return Ok(false);
             }
             let it = self.st.iteration;
+            // the end of the scripted warm-up: fresh environments, now with the mover's plates
+            let warm = self.warming_up(phase, self.st.env_steps);
+            if self.py_phase(phase, self.st.env_steps) != py_phase {
+                py_phase = self.py_phase(phase, self.st.env_steps);
+                self.t.start(py_phase, self.st.env_steps)?;
+            }
+            let lr_m = if warm { 0.0 } else { lr_m };
             if pool_opponents && it.is_multiple_of(self.cfg.pool.opponent_every) {
                 self.draw_opponents(it)?;
             }
@@ -350,6 +370,7 @@ impl<'py> Run<'py> {
                 self.truncate_metrics()?;
                 self.append_metrics(&json!({"event": "rollback", "phase": phase, "at_iteration": it,
                     "to_iteration": self.st.iteration, "env_steps": self.st.env_steps, "seeds": bad}))?;
+                py_phase = self.py_phase(phase, self.st.env_steps);
                 self.t.start(py_phase, self.st.env_steps)?;
                 bar.set_position(self.st.iteration * self.per_iter());
                 continue;
@@ -361,6 +382,9 @@ impl<'py> Run<'py> {
             let mut line = json!({"phase": phase, "iteration": self.st.iteration, "env_steps": self.st.env_steps,
                 "gamma_robot": gamma, "lr_robot": lr_r, "lr_mover": lr_m, "seconds": m.seconds, "env_steps_per_s": sps,
                 "wall_s": self.wall()});
+            if warm {
+                line["warmup"] = json!(true);
+            }
             for (k, v) in &m.values {
                 line[k] = json!(v);
             }
@@ -373,7 +397,7 @@ impl<'py> Run<'py> {
             bar.set_position(self.st.iteration * self.per_iter());
             bar.set_message(format!("SR {sr:.2}  γ1 {gamma:.3}  {sps:.0} steps/s"));
             if phase == Phase::Train {
-                self.snapshots(&m)?;
+                self.snapshots(&m, warm)?;
             }
             let every = self.cfg.monitor.every;
             if every > 0 && (self.st.iteration.is_multiple_of(every) || self.st.iteration == iters) {
@@ -388,11 +412,13 @@ impl<'py> Run<'py> {
         Ok(true)
     }
 
-    /// Adversarial phase bookkeeping: mover snapshots into the pool, robot candidates.
-    fn snapshots(&mut self, m: &crate::trainer::IterMetrics) -> Result<()> {
+    /// Adversarial phase bookkeeping: mover snapshots into the pool (none of the mover that
+    /// waits out a warm-up), robot candidates.
+    fn snapshots(&mut self, m: &crate::trainer::IterMetrics, warm: bool) -> Result<()> {
         let it = self.st.iteration;
         let last = it == self.phase_iters(Phase::Train);
-        if self.cfg.run.mode == Mode::Adversarial && (it.is_multiple_of(self.cfg.pool.snapshot_every) || last) {
+        if self.cfg.run.mode == Mode::Adversarial && !warm && (it.is_multiple_of(self.cfg.pool.snapshot_every) || last)
+        {
             let maps = self.t.get_state("mover", "policy")?;
             let sr = m.values.get("success_rate").cloned().unwrap_or_default();
             for (i, map) in maps.iter().enumerate() {

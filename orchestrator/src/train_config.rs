@@ -84,6 +84,10 @@ pub struct ScheduleConfig {
     /// (0: none): against pool movers in the adversarial mode, against the same scripted movers
     /// in the scripted mode (a low-rate tail, to tell the pool's part from the rate's).
     pub finetune_env_steps: u64,
+    /// A scripted warm-up (adversarial mode): the first this many of `train_env_steps` play the
+    /// scripted train patterns while the mover waits (no updates, no pool snapshots); the mover
+    /// then starts learning against a robot that can already grasp. 0: the paper's game.
+    pub warmup_env_steps: u64,
     /// γ1 = min(gamma_max, gamma_start + gamma_growth × t), t = env steps of the seed so far (all
     /// of its environments: the paper's global step count, so the schedule is batch-independent).
     pub gamma_start: f64,
@@ -103,6 +107,7 @@ impl Default for ScheduleConfig {
         ScheduleConfig {
             train_env_steps: 100_000_000,
             finetune_env_steps: 20_000_000,
+            warmup_env_steps: 0,
             gamma_start: 0.5,
             gamma_growth: 5e-6,
             gamma_max: 0.96,
@@ -407,6 +412,18 @@ impl TrainConfig {
             "mixes scripted and learned movers: needs mode = \"adversarial\"",
         );
         bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
+        bad(
+            "schedule",
+            "warmup_env_steps",
+            s.warmup_env_steps < s.train_env_steps,
+            "must be below train_env_steps (the mover needs steps of its own)",
+        );
+        bad(
+            "schedule",
+            "warmup_env_steps",
+            s.warmup_env_steps == 0 || r.mode == Mode::Adversarial,
+            "warms the robot up before its mover: needs mode = \"adversarial\"",
+        );
         bad("schedule", "gamma_start", (0.0..1.0).contains(&s.gamma_start), "must be in [0, 1)");
         bad("schedule", "gamma_max", s.gamma_max >= s.gamma_start && s.gamma_max < 1.0, "must be in [gamma_start, 1)");
         bad("schedule", "gamma_growth", s.gamma_growth >= 0.0, "must not be negative");
@@ -498,6 +515,12 @@ mod tests {
         assert!(err.contains("run.scripted_share") && err.contains("line 2"), "{err}");
         let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\nscripted_share = 0.5\n").unwrap_err();
         assert!(err.contains("adversarial") && err.contains("line 3"), "{err}");
+        // the scripted warm-up: part of the training phase, in the adversarial mode only
+        assert!(TrainConfig::parse(p, "[schedule]\ntrain_env_steps = 10\nwarmup_env_steps = 5\n").is_ok());
+        let err = TrainConfig::parse(p, "[schedule]\ntrain_env_steps = 10\nwarmup_env_steps = 10\n").unwrap_err();
+        assert!(err.contains("schedule.warmup_env_steps") && err.contains("line 3"), "{err}");
+        let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nwarmup_env_steps = 5\n").unwrap_err();
+        assert!(err.contains("adversarial") && err.contains("line 4"), "{err}");
     }
 
     #[test]
