@@ -189,7 +189,9 @@ impl<'py> Run<'py> {
     /// Whether the iteration that starts at `env_steps` of the training phase belongs to the
     /// scripted warm-up (`schedule.warmup_env_steps`, adversarial mode).
     fn warming_up(&self, phase: Phase, env_steps: u64) -> bool {
-        phase == Phase::Train && self.cfg.run.mode == Mode::Adversarial && env_steps < self.cfg.schedule.warmup_env_steps
+        phase == Phase::Train
+            && self.cfg.run.mode == Mode::Adversarial
+            && env_steps < self.cfg.schedule.warmup_env_steps
     }
 
     /// The Python trainer's phase for `phase` at `env_steps`: its scripted movers, the learning
