@@ -338,8 +338,9 @@ impl<'py> Run<'py> {
             let it = self.st.iteration;
             // the end of the scripted warm-up: fresh environments, now with the mover's plates
             let warm = self.warming_up(phase, self.st.env_steps);
-            if self.py_phase(phase, self.st.env_steps) != py_phase {
-                py_phase = self.py_phase(phase, self.st.env_steps);
+            let now = self.py_phase(phase, self.st.env_steps);
+            if now != py_phase {
+                py_phase = now;
                 self.t.start(py_phase, self.st.env_steps)?;
             }
             let lr_m = if warm { 0.0 } else { lr_m };
