@@ -47,8 +47,7 @@ impl<'py> PyBackend<'py> {
     /// `config_json`: `{"backend": "auto|mjx|native", "env": {...}, "trajectories": [...]}`.
     pub fn new(py: Python<'py>, config_json: &str) -> Result<Self> {
         let what = "creating jax_env.backend.Backend";
-        let obj = py
-            .import("jax_env.backend")
+        let obj = crate::bridge::import(py, "jax_env.backend")
             .and_then(|m| m.getattr("Backend"))
             .and_then(|c| c.call1((config_json,)))
             .map_err(|e| py_error(py, e, what))?;

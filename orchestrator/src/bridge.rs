@@ -3,7 +3,7 @@
 
 use anyhow::{anyhow, Result};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyModule};
 use serde::de::DeserializeOwned;
 use serde_json::{Map, Value};
 
@@ -18,10 +18,25 @@ fn to_py<'py>(py: Python<'py>, v: &Value) -> PyResult<Bound<'py, PyAny>> {
     json.call_method1("loads", (v.to_string(),))
 }
 
+/// Imports a `jax_env` module for the commands. `mujoco.mjx` is imported first, with Python's
+/// stdout sent to stderr: it prints the failed import of its optional Warp backend to stdout,
+/// which would corrupt a command's JSON output. Every import of Python by the CLI comes through
+/// here, so `jax_env` itself stays light: `grasparl --help` and the argument errors found in Rust
+/// answer before jax is loaded (about 5 s on 2 cores).
+pub fn import<'py>(py: Python<'py>, module: &str) -> PyResult<Bound<'py, PyModule>> {
+    let sys = py.import("sys")?;
+    let quiet = py.import("contextlib")?.call_method1("redirect_stdout", (sys.getattr("stderr")?,))?;
+    quiet.call_method0("__enter__")?;
+    let imported = py.import("mujoco.mjx").and_then(|_| py.import(module));
+    let none = py.None();
+    quiet.call_method1("__exit__", (&none, &none, &none))?;
+    imported
+}
+
 /// `jax_env.commands.<name>(**kwargs)`, whose return value is a JSON string.
 pub fn call<T: DeserializeOwned>(py: Python<'_>, name: &str, kwargs: Map<String, Value>) -> Result<T> {
     let what = format!("jax_env.commands.{name}");
-    let module = py.import("jax_env.commands").map_err(|e| py_error(py, e, "importing jax_env.commands"))?;
+    let module = import(py, "jax_env.commands").map_err(|e| py_error(py, e, "importing jax_env.commands"))?;
     let kw = PyDict::new(py);
     for (k, v) in &kwargs {
         kw.set_item(k, to_py(py, v).map_err(|e| py_error(py, e, &what))?).map_err(|e| py_error(py, e, &what))?;

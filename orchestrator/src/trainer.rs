@@ -82,8 +82,7 @@ type PyMap<'py> = Vec<(String, String, Vec<usize>, Bound<'py, PyBytes>)>;
 
 impl<'py> PyTrainer<'py> {
     pub fn new(py: Python<'py>, config_json: &str) -> Result<Self> {
-        let obj = py
-            .import("jax_env.trainer")
+        let obj = crate::bridge::import(py, "jax_env.trainer")
             .and_then(|m| m.getattr("Trainer"))
             .and_then(|c| c.call1((config_json,)))
             .map_err(|e| py_error(py, e, "creating jax_env.trainer.Trainer"))?;
@@ -95,8 +94,7 @@ impl<'py> PyTrainer<'py> {
 
     /// Problems in the `env`, `robot`, `mover` tables (checked by the Python side).
     pub fn check_config(py: Python<'_>, tables_json: &str) -> Result<Vec<crate::train_config::Problem>> {
-        let text: String = py
-            .import("jax_env.trainer")
+        let text: String = crate::bridge::import(py, "jax_env.trainer")
             .and_then(|m| m.getattr("check_config"))
             .and_then(|f| f.call1((tables_json,)))
             .and_then(|x| x.extract())
