@@ -15,31 +15,6 @@ from jax_env.env import Env
 from jax_env.learner import LearnerConfig
 
 
-def test_adversarial_rollout_and_update_on_the_mjx_game():
-    env = Env(EnvConfig(max_steps=6), backend="mjx")
-    B, T = 2, 8
-    cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
-    robot = learner.init(jax.random.key(0), cfg, env.reset(jax.random.key(0), batch=1).game.obs_robot.shape[-1], 5)
-    mover = learner.init(jax.random.key(1), cfg, env.reset(jax.random.key(0), batch=1).game.obs_mover.shape[-1], 3)
-    s = env.reset(jax.random.key(2), batch=B)
-    c = selfplay.init_carry(s, robot, mover)
-    roll = jax.jit(functools.partial(selfplay.rollout, env), static_argnames=("steps",))
-    c, seg_r, seg_m, stats = roll(robot, mover, c, jax.random.key(3), steps=T)
-    assert seg_r.obs.shape == (T, B, 37) and seg_m.obs.shape == (T, B, 40)
-    assert seg_r.raw.shape == (T, B, 5) and seg_m.raw.shape == (T, B, 3)
-    # episodes of 6 steps: the first step starts one, the 7th starts the next
-    dp = np.asarray(seg_r.done_prev)
-    assert dp[0].all() and dp[6].all() and not dp[1:6].any()
-    assert int(stats["episodes"]) == B and float(stats["episode_length"]) == 6.0
-    assert float(stats["fall_rate"]) == 0.0  # both ended at the step limit, 6 steps from the object
-    assert np.all(np.isfinite(np.asarray(seg_r.reward))) and np.all(np.isfinite(np.asarray(seg_m.reward)))
-    robot2, m_r = learner.update(robot, seg_r, jax.random.key(4), 0.96)
-    mover2, m_m = learner.update(mover, seg_m, jax.random.key(5), 0.99)
-    assert all(np.isfinite(float(v)) for v in {**m_r, **m_m}.values())
-    changed = jax.tree.map(lambda a, b: bool(jnp.any(a != b)), robot.params, robot2.params)
-    assert any(jax.tree.leaves(changed))
-
-
 def test_rollout_against_scripted_movers():
     env = Env(EnvConfig(max_steps=300), backend="mjx", patterns=("line", "circle"))
     cfg = LearnerConfig(network="mlp", hidden=(16,), history=2)
@@ -54,9 +29,11 @@ def test_rollout_against_scripted_movers():
     assert int(stats["episodes"]) == 0 and np.asarray(seg_r.done_prev)[0].all()
 
 
-def test_native_rollout_matches_the_mjx_rollout():
-    """The CPU training path (NativeRollout: MuJoCo's C physics, Python-stepped) gives the MJX
-    rollout's segments: same bookkeeping exactly, the same rewards to the two engines' tolerance."""
+def test_adversarial_mjx_rollout_updates_both_agents_and_the_native_rollout_matches_it():
+    """The adversarial rollout on the MJX game: shapes, episode bookkeeping, a learner update on
+    its experience for both agents. The CPU training path (NativeRollout: MuJoCo's C physics,
+    Python-stepped) gives the same segments: same bookkeeping exactly, the same rewards to the two
+    engines' tolerance. (One test, so the MJX rollout is compiled once.)"""
     cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
     B, T = 3, 8
     segs = {}
@@ -73,6 +50,21 @@ def test_native_rollout_matches_the_mjx_rollout():
             assert isinstance(c.env.phys, np.ndarray) and c.env.phys.dtype == np.float64
         segs[backend] = (seg_r, seg_m, stats)
     (r_j, m_j, s_j), (r_n, m_n, s_n) = segs["mjx"], segs["native"]
+    assert r_j.obs.shape == (T, B, 37) and m_j.obs.shape == (T, B, 40)
+    assert r_j.raw.shape == (T, B, 5) and m_j.raw.shape == (T, B, 3)
+    # episodes of 6 steps: the first step starts one, the 7th starts the next
+    dp = np.asarray(r_j.done_prev)
+    assert dp[0].all() and dp[6].all() and not dp[1:6].any()
+    assert int(s_j["episodes"]) == B and float(s_j["episode_length"]) == 6.0
+    assert float(s_j["fall_rate"]) == 0.0  # all ended at the step limit, 6 steps from the object
+    assert np.all(np.isfinite(np.asarray(r_j.reward))) and np.all(np.isfinite(np.asarray(m_j.reward)))
+    robot = learner.init(jax.random.key(0), cfg, 37, 5)
+    mover = learner.init(jax.random.key(1), cfg, 40, 3)
+    robot2, m_r = learner.update(robot, r_j, jax.random.key(4), 0.96)
+    _, m_m = learner.update(mover, m_j, jax.random.key(5), 0.99)
+    assert all(np.isfinite(float(v)) for v in {**m_r, **m_m}.values())
+    changed = jax.tree.map(lambda a, b: bool(jnp.any(a != b)), robot.params, robot2.params)
+    assert any(jax.tree.leaves(changed))
     for a, b in ((r_j, r_n), (m_j, m_n)):
         assert a.obs.shape == b.obs.shape and a.raw.shape == b.raw.shape
         np.testing.assert_array_equal(np.asarray(a.done_prev), np.asarray(b.done_prev))
