@@ -36,11 +36,11 @@ def test_adversarial_mjx_rollout_updates_both_agents_and_the_native_rollout_matc
     engines' tolerance. (One test, so the MJX rollout is compiled once.)"""
     cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
     B, T = 3, 8
+    robot = learner.init(jax.random.key(0), cfg, 37, 5)
+    mover = learner.init(jax.random.key(1), cfg, 40, 3)
     segs = {}
     for backend in ("mjx", "native"):
         env = Env(EnvConfig(max_steps=6), backend=backend)
-        robot = learner.init(jax.random.key(0), cfg, 37, 5)
-        mover = learner.init(jax.random.key(1), cfg, 40, 3)
         c = selfplay.init_carry(env.reset(jax.random.key(2), batch=B), robot, mover)
         if backend == "mjx":
             roll = jax.jit(functools.partial(selfplay.rollout, env), static_argnames=("steps",))
@@ -58,8 +58,6 @@ def test_adversarial_mjx_rollout_updates_both_agents_and_the_native_rollout_matc
     assert int(s_j["episodes"]) == B and float(s_j["episode_length"]) == 6.0
     assert float(s_j["fall_rate"]) == 0.0  # all ended at the step limit, 6 steps from the object
     assert np.all(np.isfinite(np.asarray(r_j.reward))) and np.all(np.isfinite(np.asarray(m_j.reward)))
-    robot = learner.init(jax.random.key(0), cfg, 37, 5)
-    mover = learner.init(jax.random.key(1), cfg, 40, 3)
     robot2, m_r = learner.update(robot, r_j, jax.random.key(4), 0.96)
     _, m_m = learner.update(mover, m_j, jax.random.key(5), 0.99)
     assert all(np.isfinite(float(v)) for v in {**m_r, **m_m}.values())
