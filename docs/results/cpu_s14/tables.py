@@ -1,15 +1,23 @@
 """The tables of this folder's README from eval_3seeds/results.csv: SR (Wilson 95 %) per method
 over all speeds, at speed ratios <= 0.5 and above, per seed, and per object. Run from the
-repository root: .venv/bin/python docs/results/cpu_s14/tables.py [RESULTS_CSV]"""
+repository root: .venv/bin/python docs/results/cpu_s14/tables.py [RESULTS_CSV ...]
+
+Several files (of evaluations with the same run seed, so the same episodes) are read as one;
+METHODS=a,b and SEEDS=0,1 in the environment keep only those methods and training seeds, so
+that runs with fewer seeds compare on the same episodes (session 30)."""
 
 import csv
 import gzip
 import math
+import os
 import sys
 from collections import defaultdict
 
-path = sys.argv[1] if len(sys.argv) > 1 else "docs/results/cpu_s14/eval_3seeds/results.csv.gz"
-rows = list(csv.DictReader((gzip.open if path.endswith(".gz") else open)(path, "rt")))
+paths = sys.argv[1:] or ["docs/results/cpu_s14/eval_3seeds/results.csv.gz"]
+rows = [r for path in paths for r in csv.DictReader((gzip.open if path.endswith(".gz") else open)(path, "rt"))]
+keep = {k: set(os.environ[k].split(",")) for k in ("METHODS", "SEEDS") if os.environ.get(k)}
+rows = [r for r in rows if r["method"] in keep.get("METHODS", {r["method"]})
+        and r["seed"] in keep.get("SEEDS", {r["seed"]})]
 methods = list(dict.fromkeys(r["method"] for r in rows))
 objects = list(dict.fromkeys(r["object"] for r in rows))
 
