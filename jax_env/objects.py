@@ -4,11 +4,18 @@ Sizes and masses follow the YCB object-set publication (Calli et al., 2015). Eve
 modelled in the object frame with its origin at the centre of its oriented bounding box (OBB);
 `half` are the OBB half-extents that observations, rewards and baselines use.
 
-The scene has one object body with four geom slots (three boxes and one capsule, see
-`assets/scene.xml`); each object fills the slots it needs and parks the rest as 1 mm boxes at its
-centre, where they never touch anything. Cylinders are not used because MJX cannot collide a
-cylinder with a box (the plate and the finger pads): a can is a vertical capsule for its side
-plus a thin box for its flat bottom.
+The scene has one object body with seven geom slots (three boxes, one capsule and three
+spheres, see `assets/scene.xml`); each object fills the slots it needs and parks the rest as 1 mm
+geoms at its centre, where they never touch anything. Cylinders are not used because MJX cannot
+collide a cylinder with a box (the plate and the finger pads). A can is a thin box for its flat
+bottom and, for its side, a vertical capsule that the plate, the hand and the arm's links meet,
+and a stack of three spheres of the can's radius spanning the capsule that only the finger pads
+meet (their union is the capsule but for 1.1 mm scallops between the spheres). The pads do not
+touch the capsule because MJX's capsule-box collider (`collision_convex._capsule_convex`) drops
+the contact of a box as small as a pad whenever the capsule's axis lies beyond the pad's face, as
+it does when a grasp closes off the can's centre; the fingers then closed through the can on MJX
+while native MuJoCo held it (docs/results/cpu_s32/README.md). Sphere-box contacts are closest
+points on both engines.
 
 Grasp: a top-down parallel-jaw grasp, the tool centre point at `grasp_pos` (object frame) with
 the fingers closing along the object-frame axis at angle `grasp_yaw` from +y.
@@ -26,7 +33,7 @@ TINY = 0.0005  # half-size of a parked geom slot
 
 @dataclasses.dataclass(frozen=True)
 class Slot:
-    size: tuple[float, ...]        # box: 3 half-sizes; capsule: (radius, half-length)
+    size: tuple[float, ...]        # box: 3 half-sizes; capsule: (radius, half-length); sphere: (radius,)
     pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
 
@@ -42,6 +49,7 @@ class YcbObject:
     grasp_yaw: float
     grasp_width: float                   # jaw opening at the grasp (m)
     com: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    spheres: tuple[Slot, ...] = ()       # up to 3 sphere slots: what the pads meet of a capsule
 
     def inertia(self) -> np.ndarray:
         """Diagonal inertia of a solid box filling the OBB: a fair stand-in for each object."""
@@ -57,6 +65,7 @@ def _can(name: str, ycb_id: str, radius: float, height: float, mass: float) -> Y
         name=name, ycb_id=ycb_id, half=(radius, radius, hz), mass=mass,
         boxes=(Slot((0.7 * radius, 0.7 * radius, 0.004), (0.0, 0.0, -hz + 0.004)),),
         capsule=Slot((radius, cap_half_len), (0.0, 0.0, 0.0005)),
+        spheres=tuple(Slot((radius,), (0.0, 0.0, 0.0005 + k * cap_half_len)) for k in (-1, 0, 1)),
         # Fingers on the cylindrical part, the hand clear of the lid.
         grasp_pos=(0.0, 0.0, hz - 0.042), grasp_yaw=0.0, grasp_width=2 * radius,
     )
@@ -180,6 +189,12 @@ def compile_object_models(xml_path) -> list:
             cap.pos = list(obj.capsule.pos)
         else:
             cap.size, cap.pos = [TINY, TINY, 0.0], [0.0, 0.0, 0.0]
+        for i in range(3):
+            g = spec.geom(f"obj_sphere{i}")
+            if i < len(obj.spheres):
+                g.size, g.pos = [obj.spheres[i].size[0], 0.0, 0.0], list(obj.spheres[i].pos)
+            else:
+                g.size, g.pos = [TINY, 0.0, 0.0], [0.0, 0.0, 0.0]
         body = spec.body("object")
         body.mass = obj.mass
         body.inertia = list(obj.inertia())

@@ -80,6 +80,34 @@ def test_objects_match_spec_dimensions():
         assert np.all(np.asarray(obj.half) > 0.01)
 
 
+@pytest.mark.parametrize("offset", [0.0, 0.0105, 0.013])
+def test_mjx_keeps_a_finger_pads_contact_with_the_can_off_its_centre(offset):
+    """A finger pad (the scene's pad box) pressed 1.5 mm into the can's side, its centre `offset`
+    beside the can's axis: beyond 9.5 mm the axis lies past the pad's face, where MJX's
+    capsule-box collider found no contact (native MuJoCo did) and learned grasps closed the
+    fingers through the can (docs/results/cpu_s32/README.md). The pads meet the can's spheres
+    instead, which both engines collide alike."""
+    from mujoco import mjx
+
+    can = objects.OBJECTS[objects.NAMES.index("tomato_soup_can")]
+    r = can.half[0]
+    side = "".join(f'<geom type="sphere" size="{s.size[0]}" pos="{s.pos[0]} {s.pos[1]} {s.pos[2]}"/>'
+                   for s in can.spheres)
+    xml = f"""<mujoco><option gravity="0 0 0"/><worldbody>
+      <body name="can"><freejoint/>{side}</body>
+      <body name="pad" pos="{offset} {r + 0.005 - 0.0015} {can.grasp_pos[2]}">
+        <joint type="slide" axis="0 1 0"/><geom type="box" size="0.0095 0.005 0.0125"/></body>
+    </worldbody></mujoco>"""
+    m = mujoco.MjModel.from_xml_string(xml)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    native = sorted(float(c.dist) for c in d.contact[:d.ncon])
+    mx = mjx.put_model(m)
+    dist = np.asarray(mjx.forward(mx, mjx.make_data(mx))._impl.contact.dist)
+    assert native and all(x < -0.001 for x in native)
+    np.testing.assert_allclose(sorted(x for x in dist if x < 0), native, atol=1e-5)
+
+
 def test_collision_masks_and_solver():
     m = scene.load_model()
     assert m.opt.iterations <= 10 and m.opt.ls_iterations <= 10
@@ -88,9 +116,19 @@ def test_collision_masks_and_solver():
         gt = m.geom_type[g]
         assert gt != mujoco.mjtGeom.mjGEOM_CYLINDER, "MJX has no cylinder-box collisions"
         assert gt != mujoco.mjtGeom.mjGEOM_MESH or m.geom_contype[g] == 0
-    # robot geoms never collide with each other (contype 4 vs conaffinity 1)
-    robot = [g for g in range(m.ngeom) if m.geom_contype[g] == 4]
-    assert robot and all(m.geom_conaffinity[g] & 4 == 0 for g in robot)
+    # robot geoms (links and hand 4, pads 8) never collide with each other
+    robot = [g for g in range(m.ngeom) if m.geom_contype[g] in (4, 8)]
+    assert len(robot) == 6 and all(m.geom_conaffinity[g] & 12 == 0 for g in robot)
+    # of a can's side the pads meet only the spheres, the rest only the capsule
+    pads = [m.geom(n).id for n in ("lf_pad", "rf_pad")]
+    def meet(a, b):
+        return bool(m.geom_contype[a] & m.geom_conaffinity[b] or m.geom_contype[b] & m.geom_conaffinity[a])
+    spheres = [m.geom(f"obj_sphere{i}").id for i in range(3)]
+    cap = m.geom("obj_cap").id
+    assert all(meet(p, s) for p in pads for s in spheres) and not any(meet(p, cap) for p in pads)
+    others = [g for g in range(m.ngeom) if m.geom_contype[g] & 6 and g not in pads]
+    assert others and not any(meet(o, s) for o in others for s in spheres) and all(
+        meet(o, cap) for o in others if m.geom_contype[o] == 4)
 
 
 def test_rust_fk_fixture_matches_mjx_kinematics():

@@ -4,10 +4,11 @@
   object whose geoms are resized per episode (see jax_env/objects.py).
 
   Collision masks (contype/conaffinity bits):
-    1 = object, 2 = environment (the plate; the floor is visual only), 4 = robot parts that can
-    touch the object (finger pads with friction, the rest frictionless).
+    1 = object, 2 = environment (the plate; the floor is visual only), 4 = the hand and arm links
+    that can touch the object (frictionless), 8 = the finger pads (with friction).
   Object collides with environment and robot; robot geoms collide with the object only;
-  the plate never collides with the robot; arm links 0-4 carry visual geometry only.
+  the plate never collides with the robot; arm links 0-4 carry visual geometry only. Of a can's
+  side the pads meet only its spheres, the rest only its capsule (jax_env/objects.py says why).
 -->
 <mujoco model="grasparl_panda_plate">
   <compiler angle="radian" autolimits="true"/>
@@ -28,12 +29,12 @@
         <geom contype="4" conaffinity="1" group="3" rgba="0.9 0.9 0.9 1" condim="1" priority="1"/>
       </default>
       <default class="pad">
-        <geom type="box" contype="4" conaffinity="1" group="3" rgba="0.2 0.2 0.2 1"
+        <geom type="box" contype="8" conaffinity="0" group="3" rgba="0.2 0.2 0.2 1"
               friction="1.2 0.005 0.0001" solref="0.01 1" solimp="0.95 0.99 0.001"/>
       </default>
     </default>
     <default class="object">
-      <geom contype="1" conaffinity="6" friction="1.0 0.005 0.0001" rgba="0.8 0.3 0.2 1"/>
+      <geom contype="1" conaffinity="14" friction="1.0 0.005 0.0001" rgba="0.8 0.3 0.2 1"/>
     </default>
   </default>
 
@@ -118,7 +119,7 @@
             friction="0.8 0.005 0.0001" rgba="0.25 0.45 0.75 1"/>
     </body>
 
-    <!-- The object: slots 0-2 are boxes, slot 3 a capsule; jax_env/objects.py sets their sizes,
+    <!-- The object: slots 0-2 are boxes, 3 a capsule, 4-6 spheres; jax_env/objects.py sets their sizes,
          poses and the body's mass and inertia for each of the six YCB objects. -->
     <body name="object" pos="0.4 0 0.061">
       <freejoint name="object"/>
@@ -126,7 +127,10 @@
       <geom name="obj_box0" class="object" type="box" size="0.0485 0.025 0.041"/>
       <geom name="obj_box1" class="object" type="box" size="0.0005 0.0005 0.0005"/>
       <geom name="obj_box2" class="object" type="box" size="0.0005 0.0005 0.0005"/>
-      <geom name="obj_cap" class="object" type="capsule" size="0.0005 0.0005"/>
+      <geom name="obj_cap" class="object" type="capsule" size="0.0005 0.0005" conaffinity="6"/>
+      <geom name="obj_sphere0" class="object" type="sphere" size="0.0005" contype="0" conaffinity="8"/>
+      <geom name="obj_sphere1" class="object" type="sphere" size="0.0005" contype="0" conaffinity="8"/>
+      <geom name="obj_sphere2" class="object" type="sphere" size="0.0005" contype="0" conaffinity="8"/>
     </body>
   </worldbody>
 
