@@ -49,7 +49,6 @@ class YcbObject:
     grasp_yaw: float
     grasp_width: float                   # jaw opening at the grasp (m)
     com: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    spheres: tuple[Slot, ...] = ()       # up to 3 sphere slots: what the pads meet of a capsule
 
     def inertia(self) -> np.ndarray:
         """Diagonal inertia of a solid box filling the OBB: a fair stand-in for each object."""
@@ -65,7 +64,6 @@ def _can(name: str, ycb_id: str, radius: float, height: float, mass: float) -> Y
         name=name, ycb_id=ycb_id, half=(radius, radius, hz), mass=mass,
         boxes=(Slot((0.7 * radius, 0.7 * radius, 0.004), (0.0, 0.0, -hz + 0.004)),),
         capsule=Slot((radius, cap_half_len), (0.0, 0.0, 0.0005)),
-        spheres=tuple(Slot((radius,), (0.0, 0.0, 0.0005 + k * cap_half_len)) for k in (-1, 0, 1)),
         # Fingers on the cylindrical part, the hand clear of the lid.
         grasp_pos=(0.0, 0.0, hz - 0.042), grasp_yaw=0.0, grasp_width=2 * radius,
     )
@@ -165,6 +163,24 @@ def reward_parts(o: YcbObject) -> tuple[np.ndarray, np.ndarray]:
     return pos, half
 
 
+def pad_spheres(capsule: Slot | None) -> tuple[Slot, ...]:
+    """What the finger pads meet of a vertical capsule: three spheres of its radius on its axis,
+    at its centre and its segment's ends (the scene's `obj_sphere0-2`); none without one."""
+    if capsule is None:
+        return ()
+    r, half_len = capsule.size
+    x, y, z = capsule.pos
+    return tuple(Slot((r,), (x, y, z + k * half_len)) for k in (-1, 0, 1))
+
+
+def _fill(geom, slot: Slot | None, parked: list[float]) -> None:
+    """Sets a geom slot to `slot` (size padded to MuJoCo's three numbers), or parks it."""
+    if slot is None:
+        geom.size, geom.pos = parked, [0.0, 0.0, 0.0]
+    else:
+        geom.size, geom.pos = [*slot.size, 0.0, 0.0][:3], list(slot.pos)
+
+
 def compile_object_models(xml_path) -> list:
     """One compiled MjModel per object: the scene with the object's slots filled.
 
@@ -177,24 +193,11 @@ def compile_object_models(xml_path) -> list:
     for obj in OBJECTS:
         spec = mujoco.MjSpec.from_file(str(xml_path))
         for i in range(3):
-            g = spec.geom(f"obj_box{i}")
-            if i < len(obj.boxes):
-                g.size = list(obj.boxes[i].size)
-                g.pos = list(obj.boxes[i].pos)
-            else:
-                g.size, g.pos = [TINY] * 3, [0.0, 0.0, 0.0]
-        cap = spec.geom("obj_cap")
-        if obj.capsule is not None:
-            cap.size = [*obj.capsule.size, 0.0]
-            cap.pos = list(obj.capsule.pos)
-        else:
-            cap.size, cap.pos = [TINY, TINY, 0.0], [0.0, 0.0, 0.0]
+            _fill(spec.geom(f"obj_box{i}"), obj.boxes[i] if i < len(obj.boxes) else None, [TINY] * 3)
+        _fill(spec.geom("obj_cap"), obj.capsule, [TINY, TINY, 0.0])
+        spheres = pad_spheres(obj.capsule)
         for i in range(3):
-            g = spec.geom(f"obj_sphere{i}")
-            if i < len(obj.spheres):
-                g.size, g.pos = [obj.spheres[i].size[0], 0.0, 0.0], list(obj.spheres[i].pos)
-            else:
-                g.size, g.pos = [TINY, 0.0, 0.0], [0.0, 0.0, 0.0]
+            _fill(spec.geom(f"obj_sphere{i}"), spheres[i] if i < len(spheres) else None, [TINY, 0.0, 0.0])
         body = spec.body("object")
         body.mass = obj.mass
         body.inertia = list(obj.inertia())

@@ -91,12 +91,13 @@ def test_mjx_keeps_a_finger_pads_contact_with_the_can_off_its_centre(offset):
 
     can = objects.OBJECTS[objects.NAMES.index("tomato_soup_can")]
     r = can.half[0]
+    px, py, pz = scene.load_model().geom("lf_pad").size
     side = "".join(f'<geom type="sphere" size="{s.size[0]}" pos="{s.pos[0]} {s.pos[1]} {s.pos[2]}"/>'
-                   for s in can.spheres)
+                   for s in objects.pad_spheres(can.capsule))
     xml = f"""<mujoco><option gravity="0 0 0"/><worldbody>
       <body name="can"><freejoint/>{side}</body>
-      <body name="pad" pos="{offset} {r + 0.005 - 0.0015} {can.grasp_pos[2]}">
-        <joint type="slide" axis="0 1 0"/><geom type="box" size="0.0095 0.005 0.0125"/></body>
+      <body name="pad" pos="{offset} {r + py - 0.0015} {can.grasp_pos[2]}">
+        <joint type="slide" axis="0 1 0"/><geom type="box" size="{px} {py} {pz}"/></body>
     </worldbody></mujoco>"""
     m = mujoco.MjModel.from_xml_string(xml)
     d = mujoco.MjData(m)
