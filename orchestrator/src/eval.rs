@@ -471,6 +471,23 @@ pub struct ObjectCell {
     pub stats: Stats,
 }
 
+/// Where the results are read in two speed bands: the speeds of training (speed ratio up to 0.5,
+/// SPEC §2's interval; issue 3's success criterion) and the faster ones above, which no robot
+/// trained on.
+pub const LOW_SPEED_MAX: f64 = 0.5;
+
+/// One method in one speed band (the intervals ending at or below `LOW_SPEED_MAX`, or the ones
+/// above), pooled over seeds and objects: over every pattern (`pattern` None) or one.
+#[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
+pub struct BandCell {
+    pub method: String,
+    pub pattern: Option<String>,
+    /// The band's lowest interval start and highest interval end among its episodes.
+    pub speed: [f64; 2],
+    #[serde(flatten)]
+    pub stats: Stats,
+}
+
 #[derive(Clone, Debug, Serialize, Deserialize, PartialEq)]
 pub struct Summary {
     pub max_steps: u32,
@@ -480,6 +497,46 @@ pub struct Summary {
     pub objects: Vec<ObjectCell>,
     /// Per method over everything.
     pub methods: BTreeMap<String, Stats>,
+    /// Per method × speed band, over all patterns and per pattern (summaries written before
+    /// the bands existed read as none).
+    #[serde(default)]
+    pub bands: Vec<BandCell>,
+}
+
+/// The speed band of an episode: 0 up to `LOW_SPEED_MAX`, 1 above.
+fn band(r: &Row) -> usize {
+    usize::from(r.speed_hi > LOW_SPEED_MAX + 1e-9)
+}
+
+fn band_cells(rows: &[Row], max_steps: u32) -> Vec<BandCell> {
+    // methods and patterns in first-seen order (as the protocol lists them), all patterns first
+    let mut rank: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut pattern_rank: BTreeMap<&str, usize> = BTreeMap::new();
+    // (method rank, pattern rank (0: all), band) -> (method, pattern, episodes)
+    type Group<'a> = (&'a str, Option<&'a str>, Vec<&'a Row>);
+    let mut groups: BTreeMap<(usize, usize, usize), Group> = BTreeMap::new();
+    for r in rows {
+        let n = rank.len();
+        let m = *rank.entry(r.method.as_str()).or_insert(n);
+        let n = pattern_rank.len() + 1;
+        let p = *pattern_rank.entry(r.pattern.as_str()).or_insert(n);
+        for (pi, pat) in [(0, None), (p, Some(r.pattern.as_str()))] {
+            groups.entry((m, pi, band(r))).or_insert_with(|| (r.method.as_str(), pat, Vec::new())).2.push(r);
+        }
+    }
+    groups
+        .values()
+        .map(|(method, pattern, g)| {
+            let lo = g.iter().map(|r| r.speed_lo).fold(f64::INFINITY, f64::min);
+            let hi = g.iter().map(|r| r.speed_hi).fold(f64::NEG_INFINITY, f64::max);
+            BandCell {
+                method: (*method).into(),
+                pattern: pattern.map(Into::into),
+                speed: [lo, hi],
+                stats: stats(g, max_steps),
+            }
+        })
+        .collect()
 }
 
 pub fn summarize(rows: &[Row], max_steps: u32) -> Summary {
@@ -520,16 +577,38 @@ pub fn summarize(rows: &[Row], max_steps: u32) -> Summary {
             .map(|k| ObjectCell { method: k.0.into(), object: k.1.into(), stats: stats(&obj_groups[k], max_steps) })
             .collect(),
         methods: methods.iter().map(|(m, r)| (m.clone(), stats(r, max_steps))).collect(),
+        bands: band_cells(rows, max_steps),
     }
 }
 
-/// The SR / AEL table of a summary (methods × patterns, pooled over speeds), for the terminal.
+/// The SR of `method` in speed band `band` (0: up to `LOW_SPEED_MAX`, 1: above) over all
+/// patterns, if the summary has episodes there.
+pub fn band_sr(s: &Summary, method: &str, band: usize) -> Option<f64> {
+    s.bands
+        .iter()
+        .find(|b| b.method == method && b.pattern.is_none() && usize::from(b.speed[1] > LOW_SPEED_MAX + 1e-9) == band)
+        .map(|b| b.stats.sr)
+}
+
+/// The SR / AEL table of a summary (methods, pooled over patterns and speeds, and SR in the two
+/// speed bands), for the terminal.
 pub fn table(s: &Summary) -> String {
-    let mut out = format!("{:<14} {:>9} {:>8} {:>11} {:>9}\n", "method", "episodes", "SR", "SR 95% CI", "AEL");
+    let mut out = format!(
+        "{:<14} {:>9} {:>8} {:>11} {:>9} {:>9} {:>9}\n",
+        "method", "episodes", "SR", "SR 95% CI", "AEL", "SR<=0.5", "SR>0.5"
+    );
+    let sr = |v: Option<f64>| v.map_or("-".to_string(), |x| format!("{x:.3}"));
     for (m, st) in &s.methods {
         out += &format!(
-            "{:<14} {:>9} {:>8.3} {:>5.2}-{:<5.2} {:>9.1}\n",
-            m, st.episodes, st.sr, st.sr_ci[0], st.sr_ci[1], st.ael
+            "{:<14} {:>9} {:>8.3} {:>5.2}-{:<5.2} {:>9.1} {:>9} {:>9}\n",
+            m,
+            st.episodes,
+            st.sr,
+            st.sr_ci[0],
+            st.sr_ci[1],
+            st.ael,
+            sr(band_sr(s, m, 0)),
+            sr(band_sr(s, m, 1))
         );
     }
     out
@@ -727,6 +806,53 @@ mod tests {
         assert_eq!(s.methods["a"].episodes, 5);
         assert!((s.methods["a"].sr - 0.6).abs() < 1e-12);
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn speed_bands_split_at_half_the_speed_bound() {
+        let rows = vec![
+            row("a", "arc", 0.1, "cube", true, 100),
+            row("a", "arc", 0.5, "cube", false, 300),
+            row("a", "oval", 0.5, "cube", true, 50),
+            row("a", "arc", 0.6, "cube", true, 80),
+            row("a", "oval", 1.0, "cube", false, 300),
+            row("a", "oval", 1.0, "can", false, 300),
+            row("b", "arc", 0.1, "cube", false, 10),
+        ];
+        let s = summarize(&rows, 300);
+        let find = |m: &str, p: Option<&str>, b: usize| {
+            s.bands
+                .iter()
+                .find(|c| c.method == m && c.pattern.as_deref() == p && usize::from(c.speed[1] > LOW_SPEED_MAX) == b)
+                .unwrap_or_else(|| panic!("no band {m} {p:?} {b}"))
+        };
+        // a, up to 0.5: 2 of 3 over both patterns (the interval ending at 0.5 is in the low band)
+        let low = find("a", None, 0);
+        assert_eq!((low.stats.episodes, low.speed), (3, [0.0, 0.5]));
+        assert!((low.stats.sr - 2.0 / 3.0).abs() < 1e-12);
+        // a, above 0.5: 1 of 3; per pattern arc 1 of 1, oval 0 of 2
+        let high = find("a", None, 1);
+        assert_eq!(high.stats.episodes, 3);
+        assert!((high.speed[0] - 0.5).abs() < 1e-9 && high.speed[1] == 1.0, "{:?}", high.speed);
+        assert!((high.stats.sr - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(find("a", Some("arc"), 1).stats.sr, 1.0);
+        assert_eq!(find("a", Some("oval"), 1).stats.episodes, 2);
+        assert_eq!(find("a", Some("oval"), 0).stats.sr, 1.0);
+        // b has no fast episodes: no band above, a dash in the terminal table
+        assert!(s.bands.iter().all(|c| c.method != "b" || c.speed[1] <= LOW_SPEED_MAX));
+        assert_eq!(s.bands.len(), 6 + 2);
+        assert_eq!((band_sr(&s, "b", 0), band_sr(&s, "b", 1)), (Some(0.0), None));
+        // order: methods as first seen, then all patterns before each pattern, low band first
+        assert_eq!((s.bands[0].method.as_str(), s.bands[0].pattern.as_deref()), ("a", None));
+        assert_eq!(s.bands[2].pattern.as_deref(), Some("arc"));
+        let t = table(&s);
+        assert!(t.lines().nth(1).unwrap().ends_with("0.667     0.333"), "{t}");
+        assert!(t.lines().nth(2).unwrap().ends_with("0.000         -"), "{t}");
+        // a summary written before the bands existed still reads
+        let mut v = serde_json::to_value(&s).unwrap();
+        v.as_object_mut().unwrap().remove("bands");
+        let old: Summary = serde_json::from_value(v).unwrap();
+        assert!(old.bands.is_empty());
     }
 
     #[test]

@@ -172,6 +172,25 @@ pub fn report(s: &Summary, p: &Protocol, dir: &Path, timings: &[UnitTiming], wal
             st.fall_rate
         );
     }
+    h += "</table><h2>By speed band</h2><table><tr><th>method</th><th>pattern</th><th>speed</th><th>episodes</th>\
+          <th>SR</th><th>SR 95 % CI</th><th>AEL</th><th>fell off</th></tr>";
+    for b in &s.bands {
+        let _ = write!(
+            h,
+            "<tr><td>{}</td><td>{}</td><td>({:.1}, {:.1}]</td><td>{}</td><td>{:.3}</td><td>{:.3}–{:.3}</td>\
+             <td>{:.1}</td><td>{:.3}</td></tr>",
+            esc(&b.method),
+            esc(b.pattern.as_deref().unwrap_or("all")),
+            b.speed[0],
+            b.speed[1],
+            b.stats.episodes,
+            b.stats.sr,
+            b.stats.sr_ci[0],
+            b.stats.sr_ci[1],
+            b.stats.ael,
+            b.stats.fall_rate
+        );
+    }
     h += "</table><h2>Throughput</h2><table><tr><th>method</th><th>device</th><th>units</th><th>episodes</th>\
           <th>seconds</th><th>episodes/s</th></tr>";
     for t in crate::eval::throughput(timings) {
