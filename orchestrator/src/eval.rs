@@ -472,8 +472,8 @@ pub struct ObjectCell {
 }
 
 /// Where the results are read in two speed bands: the speeds of training (speed ratio up to 0.5,
-/// SPEC §2's interval; issue 3's success criterion) and the faster ones above, which no robot
-/// trained on.
+/// `env.speed_ratio_high`'s default; where issue 3's success criterion is read) and the faster
+/// ones above, which no robot trained on.
 pub const LOW_SPEED_MAX: f64 = 0.5;
 
 /// One method in one speed band (the intervals ending at or below `LOW_SPEED_MAX`, or the ones
