@@ -503,9 +503,10 @@ pub struct Summary {
     pub bands: Vec<BandCell>,
 }
 
-/// The speed band of an episode: 0 up to `LOW_SPEED_MAX`, 1 above.
-fn band(r: &Row) -> usize {
-    usize::from(r.speed_hi > LOW_SPEED_MAX + 1e-9)
+/// The speed band of an interval ending at `speed_hi` (an episode's, or a band's own end):
+/// 0 up to `LOW_SPEED_MAX`, 1 above.
+pub fn speed_band(speed_hi: f64) -> usize {
+    usize::from(speed_hi > LOW_SPEED_MAX + 1e-9)
 }
 
 fn band_cells(rows: &[Row], max_steps: u32) -> Vec<BandCell> {
@@ -521,7 +522,11 @@ fn band_cells(rows: &[Row], max_steps: u32) -> Vec<BandCell> {
         let n = pattern_rank.len() + 1;
         let p = *pattern_rank.entry(r.pattern.as_str()).or_insert(n);
         for (pi, pat) in [(0, None), (p, Some(r.pattern.as_str()))] {
-            groups.entry((m, pi, band(r))).or_insert_with(|| (r.method.as_str(), pat, Vec::new())).2.push(r);
+            groups
+                .entry((m, pi, speed_band(r.speed_hi)))
+                .or_insert_with(|| (r.method.as_str(), pat, Vec::new()))
+                .2
+                .push(r);
         }
     }
     groups
@@ -586,7 +591,7 @@ pub fn summarize(rows: &[Row], max_steps: u32) -> Summary {
 pub fn band_sr(s: &Summary, method: &str, band: usize) -> Option<f64> {
     s.bands
         .iter()
-        .find(|b| b.method == method && b.pattern.is_none() && usize::from(b.speed[1] > LOW_SPEED_MAX + 1e-9) == band)
+        .find(|b| b.method == method && b.pattern.is_none() && speed_band(b.speed[1]) == band)
         .map(|b| b.stats.sr)
 }
 
@@ -823,7 +828,7 @@ mod tests {
         let find = |m: &str, p: Option<&str>, b: usize| {
             s.bands
                 .iter()
-                .find(|c| c.method == m && c.pattern.as_deref() == p && usize::from(c.speed[1] > LOW_SPEED_MAX) == b)
+                .find(|c| c.method == m && c.pattern.as_deref() == p && speed_band(c.speed[1]) == b)
                 .unwrap_or_else(|| panic!("no band {m} {p:?} {b}"))
         };
         // a, up to 0.5: 2 of 3 over both patterns (the interval ending at 0.5 is in the low band)

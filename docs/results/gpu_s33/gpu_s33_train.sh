@@ -7,7 +7,8 @@
 # candidate spacing (5 per seed) and the learning-curve spacing (10 points) scaled to STEPS.
 # Each call continues the last with --resume on the warm machine (a checkpoint with its pools is
 # too large to bring back); what comes back: metrics, logs, summaries and the policies.
-# usage: STEPS=4 LIM=560 bash docs/results/gpu_s33/gpu_s33_train.sh   (carrying .whl)
+# usage: STEPS=3 LIM=585 bash docs/results/gpu_s33/gpu_s33_train.sh   (carrying .whl; session 33's
+#        first call, then LIM=200 for the second)
 set -u
 T0=$(date +%s); LIM=${LIM:-560}; STEPS=${STEPS:-4}
 left() { echo $(( LIM - ($(date +%s) - T0) )); }
