@@ -15,6 +15,8 @@ import sys
 import time
 
 import jax
+import numpy as np
+import pytest
 from safetensors.numpy import save_file
 
 from jax_env import game, learner
@@ -139,3 +141,33 @@ def test_record_writes_a_rerun_file_of_one_episode(tmp_path):
                        cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
     assert "failure after 300 steps" in r.stdout and out.read_bytes()[:4] == b"RRF2"
+    # the baseline aims at a grasp, the policy at none: only the first recording has the arrow
+    assert "/world/grasp" in _rrd_entities(tmp_path / "ukf.rrd")
+    assert _rrd_entities(out) == {"/world", "/title", "/world/gripper", "/world/gripper/path", "/world/object",
+                                  "/world/plate/path", "/plot/tcp_z", "/plot/object_z"}
+
+
+def _rrd_entities(path) -> set[str]:
+    """The entity paths of a recording, read back by rerun's own CLI (it also verifies the file)."""
+    rerun = pathlib.Path(sys.executable).parent / "rerun"
+    v = subprocess.run([str(rerun), "rrd", "verify", str(path)], capture_output=True, text=True, timeout=120)
+    assert v.returncode == 0, v.stderr
+    p = subprocess.run([str(rerun), "rrd", "print", str(path)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    return set(re.findall(r"(/(?:world|plot|title)[a-z_/]*)", p.stdout))
+
+
+def test_record_writer_checks_frames_and_writes_atomically(tmp_path):
+    from jax_env.record import write_rrd
+    n = 4
+    frames = dict(tcp=np.zeros((n, 3)), jaw=np.full(n, 0.08), obj_pos=np.zeros((n, 3)),
+                  obj_quat=np.tile([1.0, 0, 0, 0], (n, 1)), half=np.full((n, 3), 0.03), plate=np.zeros((n, 3)),
+                  grasp=np.full((n, 4), np.nan))
+    out = tmp_path / "a" / "ep.rrd"
+    write_rrd(out, "t", frames)
+    assert out.read_bytes()[:4] == b"RRF2" and os.listdir(out.parent) == ["ep.rrd"]
+    with pytest.raises(ValueError, match="'jaw' has 3 rows"):
+        write_rrd(tmp_path / "b.rrd", "t", {**frames, "jaw": np.zeros(3)})
+    with pytest.raises(ValueError, match="unknown frame fields"):
+        write_rrd(tmp_path / "b.rrd", "t", {**frames, "speed": np.zeros(n)})
+    assert not (tmp_path / "b.rrd").exists()

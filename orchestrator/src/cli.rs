@@ -599,7 +599,7 @@ fn record_cmd(py: Python<'_>, a: &RecordArgs) -> Result<i32> {
         if success { "success" } else { "failure" },
         frames.len()
     );
-    write_rrd(&a.out, &title, &frames)?;
+    write_rrd(py, &a.out, &title, &frames)?;
     println!("{title}\nwrote {} (view: rerun {})", a.out.display(), a.out.display());
     Ok(0)
 }

@@ -1,13 +1,17 @@
 //! `grasparl record`: one episode as a rerun recording (`.rrd`): the gripper's path, the
 //! object's pose and bounding box, the plate's path and the grasp the method aims at, over the
-//! `step` timeline. View it with `rerun FILE.rrd` (the viewer: `pip install rerun-sdk`).
+//! `step` timeline. The episode runs here; `jax_env/record.py` writes the file with Python's
+//! rerun-sdk. View it with `rerun FILE.rrd` (the viewer comes with the pinned rerun-sdk).
 
 use std::path::Path;
 
-use anyhow::{bail, Context, Result};
+use anyhow::{bail, Result};
 use baselines::{Controller, Obs};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::backend::PyBackend;
+use crate::bridge::py_error;
 
 /// One control step of a recorded episode.
 #[derive(Clone, Debug, PartialEq)]
@@ -85,46 +89,33 @@ pub fn policy_episode(
     Ok((frames, success))
 }
 
-/// Writes the frames as a rerun recording (atomically: a temporary file renamed into place).
-pub fn write_rrd(path: &Path, title: &str, frames: &[Frame]) -> Result<()> {
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+/// The frames as the plain arrays `jax_env.record.write_rrd` takes (one row per step; `grasp`
+/// is NaN where the method aims at none).
+fn frame_arrays(frames: &[Frame]) -> Vec<(&'static str, Vec<Vec<f64>>)> {
+    let col = |f: &dyn Fn(&Frame) -> Vec<f64>| frames.iter().map(f).collect::<Vec<_>>();
+    vec![
+        ("tcp", col(&|f| f.tcp.to_vec())),
+        ("jaw", col(&|f| vec![f.jaw])),
+        ("obj_pos", col(&|f| f.obj_pos.to_vec())),
+        ("obj_quat", col(&|f| f.obj_quat.to_vec())),
+        ("half", col(&|f| f.half.to_vec())),
+        ("plate", col(&|f| f.plate.to_vec())),
+        ("grasp", col(&|f| f.grasp.map_or(vec![f64::NAN; 4], |(g, yaw)| vec![g[0], g[1], g[2], yaw]))),
+    ]
+}
+
+/// Writes the frames as a rerun recording through Python's rerun-sdk (`jax_env/record.py`,
+/// atomically: a temporary file renamed into place). The SDK's prebuilt wheel replaced the Rust
+/// `rerun` crate, whose dependency tree was most of the extension's build time.
+pub fn write_rrd(py: Python<'_>, path: &Path, title: &str, frames: &[Frame]) -> Result<()> {
+    let arrays = PyDict::new(py);
+    for (name, rows) in frame_arrays(frames) {
+        arrays.set_item(name, rows).map_err(|e| py_error(py, e, "record frames"))?;
     }
-    let tmp = path.with_extension("rrd.tmp");
-    {
-        let rec = rerun::RecordingStreamBuilder::new("grasparl").save(&tmp).context("opening the recording")?;
-        rec.log_static("world", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-        rec.log_static("title", &rerun::TextDocument::new(title))?;
-        let f32s = |v: [f64; 3]| [v[0] as f32, v[1] as f32, v[2] as f32];
-        let mut tcp_path: Vec<[f32; 3]> = Vec::new();
-        let mut plate_path: Vec<[f32; 3]> = Vec::new();
-        for (i, f) in frames.iter().enumerate() {
-            rec.set_time_sequence("step", i as i64);
-            tcp_path.push(f32s(f.tcp));
-            plate_path.push([f.plate[0] as f32, f.plate[1] as f32, 0.0]);
-            rec.log(
-                "world/gripper",
-                &rerun::Points3D::new([f32s(f.tcp)]).with_radii([0.01]).with_labels([format!("jaw {:.3} m", f.jaw)]),
-            )?;
-            rec.log("world/gripper/path", &rerun::LineStrips3D::new([tcp_path.clone()]))?;
-            let q = f.obj_quat;
-            rec.log(
-                "world/object",
-                &rerun::Boxes3D::from_centers_and_half_sizes([f32s(f.obj_pos)], [f32s(f.half)]).with_quaternions([
-                    rerun::Quaternion::from_wxyz([q[0] as f32, q[1] as f32, q[2] as f32, q[3] as f32]),
-                ]),
-            )?;
-            rec.log("world/plate/path", &rerun::LineStrips3D::new([plate_path.clone()]))?;
-            if let Some((g, yaw)) = f.grasp {
-                let d = [0.05 * yaw.cos() as f32, 0.05 * yaw.sin() as f32, 0.0];
-                rec.log("world/grasp", &rerun::Arrows3D::from_vectors([d]).with_origins([f32s(g)]))?;
-            }
-            rec.log("plot/tcp_z", &rerun::Scalars::new([f.tcp[2]]))?;
-            rec.log("plot/object_z", &rerun::Scalars::new([f.obj_pos[2]]))?;
-        }
-        rec.flush_blocking().context("writing the recording")?;
-    }
-    std::fs::rename(&tmp, path).with_context(|| format!("writing {}", path.display()))?;
+    py.import("jax_env.record")
+        .and_then(|m| m.getattr("write_rrd"))
+        .and_then(|f| f.call1((path.to_path_buf(), title, arrays)))
+        .map_err(|e| py_error(py, e, &format!("writing {}", path.display())))?;
     Ok(())
 }
 
@@ -133,24 +124,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn recording_is_an_rrd_file_written_atomically() {
-        let f = |i: f64| Frame {
+    fn frames_become_one_row_per_step_with_nan_for_no_grasp() {
+        let f = |i: f64, grasp| Frame {
             tcp: [0.4, 0.0, 0.4 - 0.01 * i],
             tcp_yaw: 0.0,
             jaw: 0.08,
             obj_pos: [0.4, 0.1 * i, 0.07],
             obj_quat: [1.0, 0.0, 0.0, 0.0],
             half: [0.03, 0.03, 0.03],
-            plate: [0.4, 0.1 * i, 0.0],
-            grasp: Some(([0.4, 0.1 * i, 0.07], 0.0)),
+            plate: [0.4, 0.1 * i, 0.5],
+            grasp,
         };
-        let dir = std::env::temp_dir().join(format!("grasparl_rrd_{}", std::process::id()));
-        let path = dir.join("sub").join("ep.rrd");
-        write_rrd(&path, "test", &(0..5).map(|i| f(i as f64)).collect::<Vec<_>>()).unwrap();
-        let bytes = std::fs::read(&path).unwrap();
-        assert_eq!(&bytes[..4], b"RRF2", "rerun's file magic");
-        assert!(bytes.len() > 1000);
-        assert!(!path.with_extension("rrd.tmp").exists());
-        std::fs::remove_dir_all(&dir).ok();
+        let frames = [f(0.0, None), f(1.0, Some(([0.4, 0.1, 0.07], 0.3)))];
+        let a = frame_arrays(&frames);
+        let names: Vec<_> = a.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, ["tcp", "jaw", "obj_pos", "obj_quat", "half", "plate", "grasp"]);
+        for (name, rows) in &a {
+            assert_eq!(rows.len(), 2, "{name}");
+        }
+        assert_eq!(a[0].1[1], vec![0.4, 0.0, 0.39]);
+        assert_eq!(a[1].1[0], vec![0.08]);
+        assert_eq!(a[5].1[1], vec![0.4, 0.1, 0.5]);
+        assert!(a[6].1[0].iter().all(|x| x.is_nan()));
+        assert_eq!(a[6].1[1], vec![0.4, 0.1, 0.07, 0.3]);
     }
 }

@@ -1,0 +1,83 @@
+"""Writes one recorded episode as a rerun recording (`.rrd`), for `grasparl record`.
+
+The Rust side (`orchestrator/src/record.rs`) runs the episode and hands over its frames as plain
+arrays, once per recording; this module only turns them into rerun entities. Python's rerun-sdk
+(a prebuilt wheel) replaced the Rust `rerun` crate, whose dependency tree was 83 % of the
+extension's compile work (docs/BENCHMARKS.md, "The test suite"). View a file with `rerun FILE.rrd`
+(the viewer ships in the same wheel).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+# Every array has one row per control step (N rows).
+FRAME_FIELDS: dict[str, int] = {
+    "tcp": 3,  # gripper centre, world frame (m)
+    "jaw": 1,  # finger opening (m)
+    "obj_pos": 3,  # object centre (m)
+    "obj_quat": 4,  # object orientation, w x y z
+    "half": 3,  # object box half sizes (m)
+    "plate": 3,  # plate x, y (world) and yaw
+    "grasp": 4,  # aimed-at grasp: TCP x y z and jaw yaw; NaN where the method aims at none
+}
+
+
+def _frames(frames: dict[str, object]) -> dict[str, np.ndarray]:
+    """Checks names and shapes (the Rust side builds them; a mismatch is a bug, said plainly)."""
+    unknown = set(frames) - set(FRAME_FIELDS)
+    if unknown:
+        raise ValueError(f"unknown frame fields: {sorted(unknown)}")
+    out: dict[str, np.ndarray] = {}
+    n = None
+    for name, width in FRAME_FIELDS.items():
+        if name not in frames:
+            raise ValueError(f"frame field {name!r} missing")
+        a = np.asarray(frames[name], dtype=np.float64).reshape(-1, width)
+        if n is not None and len(a) != n:
+            raise ValueError(f"frame field {name!r} has {len(a)} rows, the others {n}")
+        n = len(a)
+        out[name] = a
+    return out
+
+
+def write_rrd(path: str | os.PathLike[str], title: str, frames: dict[str, object]) -> None:
+    """Writes the frames to `path` atomically (a temporary file renamed into place)."""
+    import rerun as rr  # imported here: only `grasparl record` needs it
+
+    f = _frames(frames)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    rec = rr.RecordingStream("grasparl")
+    rec.save(tmp)
+    rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+    rec.log("title", rr.TextDocument(title), static=True)
+    tcp = f["tcp"].astype(np.float32)
+    plate = np.column_stack([f["plate"][:, :2], np.zeros(len(tcp))]).astype(np.float32)
+    for i in range(len(tcp)):
+        rec.set_time("step", sequence=i)
+        rec.log("world/gripper", rr.Points3D(tcp[i : i + 1], radii=0.01, labels=f"jaw {f['jaw'][i, 0]:.3f} m"))
+        rec.log("world/gripper/path", rr.LineStrips3D([tcp[: i + 1]]))
+        w, x, y, z = f["obj_quat"][i]
+        rec.log(
+            "world/object",
+            rr.Boxes3D(
+                centers=f["obj_pos"][i : i + 1],
+                half_sizes=f["half"][i : i + 1],
+                quaternions=[rr.Quaternion(xyzw=[x, y, z, w])],
+            ),
+        )
+        rec.log("world/plate/path", rr.LineStrips3D([plate[: i + 1]]))
+        g = f["grasp"][i]
+        if np.all(np.isfinite(g)):
+            d = [0.05 * np.cos(g[3]), 0.05 * np.sin(g[3]), 0.0]
+            rec.log("world/grasp", rr.Arrows3D(vectors=[d], origins=[g[:3]]))
+        rec.log("plot/tcp_z", rr.Scalars(f["tcp"][i, 2]))
+        rec.log("plot/object_z", rr.Scalars(f["obj_pos"][i, 2]))
+    rec.flush()  # blocks until the file sink has written everything
+    rec.disconnect()
+    os.replace(tmp, path)
