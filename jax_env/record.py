@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -46,12 +47,25 @@ def _frames(frames: dict[str, object]) -> dict[str, np.ndarray]:
 
 def write_rrd(path: str | os.PathLike[str], title: str, frames: dict[str, object]) -> None:
     """Writes the frames to `path` atomically (a temporary file renamed into place)."""
-    import rerun as rr  # imported here: only `grasparl record` needs it
+    try:
+        import rerun as rr  # imported here: only `grasparl record` needs it
+    except ImportError as e:
+        raise ImportError("grasparl record writes .rrd files with rerun's Python SDK: "
+                          "pip install rerun-sdk==0.36.3 (requirements.txt pins it)") from e
 
     f = _frames(frames)
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".tmp")
+    try:
+        _log(rr, tmp, title, f)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)  # a failed write leaves neither a partial file nor litter
+
+
+def _log(rr: Any, tmp: Path, title: str, f: dict[str, np.ndarray]) -> None:
+    """The entities of every step, into a file sink at `tmp` (closed on return)."""
     rec = rr.RecordingStream("grasparl")
     rec.save(tmp)
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
@@ -80,4 +94,3 @@ def write_rrd(path: str | os.PathLike[str], title: str, frames: dict[str, object
         rec.log("plot/object_z", rr.Scalars(f["obj_pos"][i, 2]))
     rec.flush()  # blocks until the file sink has written everything
     rec.disconnect()
-    os.replace(tmp, path)

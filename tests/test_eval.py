@@ -157,7 +157,7 @@ def _rrd_entities(path) -> set[str]:
     return set(re.findall(r"(/(?:world|plot|title)[a-z_/]*)", p.stdout))
 
 
-def test_record_writer_checks_frames_and_writes_atomically(tmp_path):
+def test_record_writer_checks_frames_and_writes_atomically(tmp_path, monkeypatch):
     from jax_env.record import write_rrd
     n = 4
     frames = dict(tcp=np.zeros((n, 3)), jaw=np.full(n, 0.08), obj_pos=np.zeros((n, 3)),
@@ -171,3 +171,14 @@ def test_record_writer_checks_frames_and_writes_atomically(tmp_path):
     with pytest.raises(ValueError, match="unknown frame fields"):
         write_rrd(tmp_path / "b.rrd", "t", {**frames, "speed": np.zeros(n)})
     assert not (tmp_path / "b.rrd").exists()
+
+    # a write that fails half-way leaves the old file as it was and no temporary file
+    import jax_env.record as record
+
+    def broken(rr, tmp, title, f):
+        tmp.write_bytes(b"RRF2 partial")
+        raise OSError("disk full")
+    monkeypatch.setattr(record, "_log", broken)
+    with pytest.raises(OSError, match="disk full"):
+        write_rrd(out, "t", frames)
+    assert out.read_bytes()[:4] == b"RRF2" and len(out.read_bytes()) > 100 and os.listdir(out.parent) == ["ep.rrd"]
