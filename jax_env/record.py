@@ -10,10 +10,11 @@ extension's compile work (docs/BENCHMARKS.md, "The test suite"). View a file wit
 from __future__ import annotations
 
 import os
-from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from .files import write_atomic
 
 # Every array has one row per control step (N rows).
 FRAME_FIELDS: dict[str, int] = {
@@ -46,28 +47,21 @@ def _frames(frames: dict[str, object]) -> dict[str, np.ndarray]:
 
 
 def write_rrd(path: str | os.PathLike[str], title: str, frames: dict[str, object]) -> None:
-    """Writes the frames to `path` atomically (a temporary file renamed into place)."""
+    """Writes the frames to `path` atomically (`files.write_atomic`: a half-written file never
+    replaces the old one)."""
     try:
         import rerun as rr  # imported here: only `grasparl record` needs it
     except ImportError as e:
         raise ImportError("grasparl record writes .rrd files with rerun's Python SDK: "
                           "pip install rerun-sdk==0.36.3 (requirements.txt pins it)") from e
 
-    f = _frames(frames)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    try:
-        _log(rr, tmp, title, f)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)  # a failed write leaves neither a partial file nor litter
+    write_atomic(path, _encode(rr, title, _frames(frames)))
 
 
-def _log(rr: Any, tmp: Path, title: str, f: dict[str, np.ndarray]) -> None:
-    """The entities of every step, into a file sink at `tmp` (closed on return)."""
+def _encode(rr: Any, title: str, f: dict[str, np.ndarray]) -> bytes:
+    """The entities of every step as the bytes of an `.rrd` file (rerun's in-memory sink)."""
     rec = rr.RecordingStream("grasparl")
-    rec.save(tmp)
+    stream = rec.binary_stream()
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
     rec.log("title", rr.TextDocument(title), static=True)
     tcp = f["tcp"].astype(np.float32)
@@ -92,5 +86,8 @@ def _log(rr: Any, tmp: Path, title: str, f: dict[str, np.ndarray]) -> None:
             rec.log("world/grasp", rr.Arrows3D(vectors=[d], origins=[g[:3]]))
         rec.log("plot/tcp_z", rr.Scalars(f["tcp"][i, 2]))
         rec.log("plot/object_z", rr.Scalars(f["obj_pos"][i, 2]))
-    rec.flush()  # blocks until the file sink has written everything
+    data = stream.read(flush=True)
     rec.disconnect()
+    if not data:
+        raise RuntimeError("rerun produced an empty recording")
+    return data

@@ -172,13 +172,12 @@ def test_record_writer_checks_frames_and_writes_atomically(tmp_path, monkeypatch
         write_rrd(tmp_path / "b.rrd", "t", {**frames, "speed": np.zeros(n)})
     assert not (tmp_path / "b.rrd").exists()
 
-    # a write that fails half-way leaves the old file as it was and no temporary file
-    import jax_env.record as record
-
-    def broken(rr, tmp, title, f):
-        tmp.write_bytes(b"RRF2 partial")
+    # a write that fails half-way (the new file written beside it, not yet renamed into place)
+    # leaves the old file as it was and no temporary file
+    def broken(src, dst):
+        assert pathlib.Path(src).stat().st_size > 100
         raise OSError("disk full")
-    monkeypatch.setattr(record, "_log", broken)
+    monkeypatch.setattr(os, "replace", broken)
     with pytest.raises(OSError, match="disk full"):
         write_rrd(out, "t", frames)
     assert out.read_bytes()[:4] == b"RRF2" and len(out.read_bytes()) > 100 and os.listdir(out.parent) == ["ep.rrd"]

@@ -105,7 +105,7 @@ fn frame_arrays(frames: &[Frame]) -> Vec<(&'static str, Vec<Vec<f64>>)> {
 }
 
 /// Writes the frames as a rerun recording through Python's rerun-sdk (`jax_env/record.py`,
-/// atomically: a temporary file renamed into place). The SDK's prebuilt wheel replaced the Rust
+/// atomically, with `jax_env.files.write_atomic`). The SDK's prebuilt wheel replaced the Rust
 /// `rerun` crate, whose dependency tree was most of the extension's build time.
 pub fn write_rrd(py: Python<'_>, path: &Path, title: &str, frames: &[Frame]) -> Result<()> {
     let arrays = PyDict::new(py);
