@@ -2,7 +2,7 @@
 test pattern at <= 0.5, and fall-offs, for the GPU-trained robots (eval/) beside the CPU-trained
 robots of the same protocol and episodes (session 15's: 5 episodes per slot, three seeds, run
 seed 0; docs/results/cpu_s22/eval, cpu_s21/eval_selected). Run from the repository root:
-python3 docs/results/gpu_s33/tables.py"""
+python3 docs/results/gpu_s33/tables.py (docs/results/gpu_s34/tables.py reuses `table`)"""
 
 import csv
 import gzip
@@ -20,12 +20,18 @@ def rate(sel: list, key: str = "success") -> str:
     return f"{sum(r[key] == 'true' for r in sel) / len(sel):.3f}" if sel else "-"
 
 
-print("| robot | SR, speed <= 0.5 | SR > 0.5 | all speeds | " + " | ".join(f"{p}, <= 0.5" for p in PATTERNS)
-      + " | fell off at <= 0.5 |")
-print("| --- |" + " ---: |" * (4 + len(PATTERNS)))
-for folder, method, label in SOURCES:
-    e = [r for r in csv.DictReader(gzip.open(f"{folder}/results.csv.gz", "rt")) if r["method"] == method]
-    lo = [r for r in e if float(r["speed_hi"]) <= 0.5 + 1e-9]
-    hi = [r for r in e if float(r["speed_hi"]) > 0.5 + 1e-9]
-    print(f"| {label} | {rate(lo)} | {rate(hi)} | {rate(e)} | "
-          + " | ".join(rate([r for r in lo if r["pattern"] == p]) for p in PATTERNS) + f" | {rate(lo, 'fell')} |")
+def table(sources: tuple) -> None:
+    """Print one markdown row per (eval folder, method, label) of `sources`."""
+    print("| robot | SR, speed <= 0.5 | SR > 0.5 | all speeds | " + " | ".join(f"{p}, <= 0.5" for p in PATTERNS)
+          + " | fell off at <= 0.5 |")
+    print("| --- |" + " ---: |" * (4 + len(PATTERNS)))
+    for folder, method, label in sources:
+        e = [r for r in csv.DictReader(gzip.open(f"{folder}/results.csv.gz", "rt")) if r["method"] == method]
+        lo = [r for r in e if float(r["speed_hi"]) <= 0.5 + 1e-9]
+        hi = [r for r in e if float(r["speed_hi"]) > 0.5 + 1e-9]
+        print(f"| {label} | {rate(lo)} | {rate(hi)} | {rate(e)} | "
+              + " | ".join(rate([r for r in lo if r["pattern"] == p]) for p in PATTERNS) + f" | {rate(lo, 'fell')} |")
+
+
+if __name__ == "__main__":
+    table(SOURCES)
