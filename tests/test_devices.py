@@ -1,7 +1,10 @@
 """Data parallelism (jax_env/devices.py) on fake CPU devices: a training iteration and an
-evaluation with the environments split over 4 devices of one process, and over 2 processes
-of 2 devices each (jax.distributed, as on several hosts), give the numbers of the same total
-batch on one device, to float tolerance (only the order of the cross-device sums differs)."""
+evaluation with the environments split over 4 devices of 2 processes of 2 devices each
+(jax.distributed, as on several hosts) give the numbers of the same total batch on one device,
+to float tolerance (only the order of the cross-device sums differs). The 4 devices of one
+process run the same SPMD program with the batch placed by `device_put` instead of each
+process's pieces; that placement, the device-count checks and a cross-device mean are tested
+without MJX (its three MJX compilations of the same program made the suite's longest test)."""
 
 from __future__ import annotations
 
@@ -20,7 +23,7 @@ SCRIPT = textwrap.dedent("""
     from jax_env.trainer import Trainer, from_map
     procs = int(os.environ.get("PROCESSES", "1"))
     out = {}
-    for n in ((1, 4) if procs == 1 else (4,)):
+    for n in ((1,) if procs == 1 else (4,)):
         cfg = {"batch": 8, "unroll": 4, "seeds": 1, "seed": 3, "devices": n if procs == 1 else 0,
                "env": {"max_steps": 6},
                "robot": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2},
@@ -78,13 +81,47 @@ def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch
     assert r.returncode == 0, r.stderr[-3000:]
     for p, (_, err) in zip(multi, outs):
         assert p.returncode == 0, err[-3000:]
-    out = json.loads(one_json.read_text())
-    one, four = out["1"], out["4"]
-    assert (one["shards"], one["info"]) == (1, 1) and (four["shards"], four["info"]) == (4, 4)
-    _same(one, four)
+    one = json.loads(one_json.read_text())["1"]
+    assert (one["shards"], one["info"]) == (1, 1)
     # every process of the two-process run holds the whole result; process 0's value is agreed
     parts = [json.loads(p.read_text())["4"] for p in process_json]
     for k, part in enumerate(parts):
         assert (part["shards"], part["info"], part["processes"], part["local"]) == (4, 4, 2, 2)
         assert part["agreed"] is True, k
         _same(one, part)
+
+
+PLACEMENT = textwrap.dedent("""
+    import jax, numpy as np
+    from jax.sharding import PartitionSpec as P
+    from jax_env import devices as d
+    assert d.make_mesh(1, 8) is None and d.count(None) == 1
+    for bad, why in (((5, 8), "there are 4 cpu device(s)"), ((3, 8), "does not split evenly")):
+        try:
+            d.make_mesh(*bad)
+            raise SystemExit(f"make_mesh{bad} passed")
+        except ValueError as e:
+            assert why in str(e), e
+    assert [x.id for x in d.make_mesh(2, 8).devices] == [0, 1]
+    mesh = d.make_mesh(0, 8)
+    assert d.count(mesh) == 4
+    x = np.arange(24.0).reshape(3, 8)
+    tree = d.shard({"batch": x, "shared": np.ones(3), "key": jax.random.key(1)}, mesh, batch=8, axis=1)
+    assert tree["batch"].sharding.spec == P(None, d.AXIS) and tree["shared"].sharding.is_fully_replicated
+    # each device holds its two columns of every row
+    for piece in tree["batch"].addressable_shards:
+        np.testing.assert_array_equal(np.asarray(piece.data), x[piece.index])
+        assert piece.data.shape == (3, 2)
+    np.testing.assert_array_equal(d.fetch(tree)["batch"], x)
+    # a batch mean inside jit becomes a cross-device reduction; the output keeps its split
+    f = jax.jit(lambda t: (t["batch"].mean(axis=1), d.constrain(t["batch"] * 2, mesh, 8, axis=1)))
+    mean, twice = f(tree)
+    np.testing.assert_allclose(np.asarray(mean), x.mean(axis=1), rtol=1e-6)
+    assert twice.sharding.spec == P(None, d.AXIS) and d.agree(True) is True
+    print("ok")
+""")
+
+
+def test_one_process_places_the_batch_over_its_devices_and_checks_their_count():
+    r = subprocess.run([sys.executable, "-c", PLACEMENT], env=_env(4), capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and r.stdout.strip().endswith("ok"), r.stderr[-3000:]
