@@ -22,27 +22,26 @@ SCRIPT = textwrap.dedent("""
     import jax
     from jax_env.trainer import Trainer, from_map
     procs = int(os.environ.get("PROCESSES", "1"))
-    out = {}
-    for n in ((1,) if procs == 1 else (4,)):
-        cfg = {"batch": 8, "unroll": 4, "seeds": 1, "seed": 3, "devices": n if procs == 1 else 0,
-               "env": {"max_steps": 6},
-               "robot": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2},
-               "mover": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2}}
-        if procs > 1:
-            pid = int(os.environ["PROCESS_ID"])
-            cfg["distributed"] = {"coordinator": os.environ["COORDINATOR"], "processes": procs, "process_id": pid}
-        t = Trainer(json.dumps(cfg))
-        t.start("adversarial")
-        m = [json.loads(t.iterate(0, 0.9, 0.9, 1e-3, 1e-3))]
-        shards = len(t.carry.env.game.t.sharding.device_set)
-        params = {k: from_map(mp)[k].tolist() for mp in t.get_state("robot") for k in from_map(mp)
-                  if k.startswith("params/")}
-        ev = json.loads(t.evaluate(None, [0, 1, 2, 3], [3, 4, 5, 6], [0.1] * 4, [0.3] * 4, seed=5))
-        info = json.loads(t.info())
-        # a clock-made decision is process 0's on every process
-        agreed = t.agree(info["process_index"] == 0)
-        out[n] = {"metrics": m, "params": params, "eval": ev, "shards": shards, "info": info["devices"],
-                  "processes": info["processes"], "local": len(jax.local_devices()), "agreed": agreed}
+    # one process: one device of the same total batch; several: all of their devices
+    cfg = {"batch": 8, "unroll": 4, "seeds": 1, "seed": 3, "devices": 1 if procs == 1 else 0,
+           "env": {"max_steps": 6},
+           "robot": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2},
+           "mover": {"network": "mlp", "hidden": [16], "history": 2, "epochs": 1, "minibatches": 2}}
+    if procs > 1:
+        pid = int(os.environ["PROCESS_ID"])
+        cfg["distributed"] = {"coordinator": os.environ["COORDINATOR"], "processes": procs, "process_id": pid}
+    t = Trainer(json.dumps(cfg))
+    t.start("adversarial")
+    m = [json.loads(t.iterate(0, 0.9, 0.9, 1e-3, 1e-3))]
+    shards = len(t.carry.env.game.t.sharding.device_set)
+    params = {k: from_map(mp)[k].tolist() for mp in t.get_state("robot") for k in from_map(mp)
+              if k.startswith("params/")}
+    ev = json.loads(t.evaluate(None, [0, 1, 2, 3], [3, 4, 5, 6], [0.1] * 4, [0.3] * 4, seed=5))
+    info = json.loads(t.info())
+    # a clock-made decision is process 0's on every process
+    agreed = t.agree(info["process_index"] == 0)
+    out = {"metrics": m, "params": params, "eval": ev, "shards": shards, "info": info["devices"],
+           "processes": info["processes"], "local": len(jax.local_devices()), "agreed": agreed}
     # to a file: gloo writes to the same stdout from C++, even into the middle of a line
     with open(os.environ["RESULT"], "w") as f:
         json.dump(out, f)
@@ -81,10 +80,10 @@ def test_four_devices_and_two_processes_match_one_device_of_the_same_total_batch
     assert r.returncode == 0, r.stderr[-3000:]
     for p, (_, err) in zip(multi, outs):
         assert p.returncode == 0, err[-3000:]
-    one = json.loads(one_json.read_text())["1"]
+    one = json.loads(one_json.read_text())
     assert (one["shards"], one["info"]) == (1, 1)
     # every process of the two-process run holds the whole result; process 0's value is agreed
-    parts = [json.loads(p.read_text())["4"] for p in process_json]
+    parts = [json.loads(p.read_text()) for p in process_json]
     for k, part in enumerate(parts):
         assert (part["shards"], part["info"], part["processes"], part["local"]) == (4, 4, 2, 2)
         assert part["agreed"] is True, k
