@@ -4,7 +4,8 @@ evaluation with the environments split over 4 devices of 2 processes of 2 device
 to float tolerance (only the order of the cross-device sums differs). The 4 devices of one
 process run the same SPMD program with the batch placed by `device_put` instead of each
 process's pieces; that placement, the device-count checks and a cross-device mean are tested
-without MJX (its three MJX compilations of the same program made the suite's longest test)."""
+without MJX (two more MJX compilations of the same program, in the process that also compiles
+the one-device pair, were the longest stretch of the suite's longest test)."""
 
 from __future__ import annotations
 
