@@ -108,6 +108,8 @@ PLACEMENT = textwrap.dedent("""
     x = np.arange(24.0).reshape(3, 8)
     tree = d.shard({"batch": x, "shared": np.ones(3), "key": jax.random.key(1)}, mesh, batch=8, axis=1)
     assert tree["batch"].sharding.spec == P(None, d.AXIS) and tree["shared"].sharding.is_fully_replicated
+    assert tree["key"].sharding.is_fully_replicated
+    assert jax.random.key_data(tree["key"]).tolist() == jax.random.key_data(jax.random.key(1)).tolist()
     # each device holds its two columns of every row
     for piece in tree["batch"].addressable_shards:
         np.testing.assert_array_equal(np.asarray(piece.data), x[piece.index])

@@ -1,7 +1,8 @@
-"""The table of this folder's README: session 34's GPU-trained robots (16 PPO minibatches, 2 M env
-steps, selected and finetuned; eval/) beside session 33's GPU robots (4 minibatches, 2.10 M,
-before selection) and the CPU-trained robots, all on session 15's protocol and episodes (5
-episodes per slot, three seeds, run seed 0, native physics). Run from the repository root:
+"""The table of this folder's README: the GPU-trained robots of the run session 34 prepared and
+session 35 ran (16 PPO minibatches, 2 M env steps, selected and finetuned; eval/) beside
+session 33's GPU robots (4 minibatches, 2.10 M, before selection) and the CPU-trained robots, all
+on session 15's protocol and episodes (5 episodes per slot, three seeds, run seed 0, native
+physics). Run from the repository root:
 python3 docs/results/gpu_s34/tables.py"""
 
 import importlib.util
