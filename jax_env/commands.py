@@ -92,11 +92,14 @@ def _reference_native(env: Env, batch: int, steps: int) -> float:
 
 
 def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, reference: bool = False,
-              solver: list[int] | None = None) -> str:
+              solver: list[int] | None = None, max_contacts: int | None = None) -> str:
     """Full environment control steps/s with scripted movers and uniform random robot actions;
-    `solver` = [iterations, ls_iterations] overrides the config's (to compare settings in one run)."""
+    `solver` = [iterations, ls_iterations] and `max_contacts` override the config's (to compare
+    settings in one run)."""
     backend = resolve_backend(backend)
-    override = None if solver is None else {"solver_iterations": solver[0], "ls_iterations": solver[1]}
+    override = {} if solver is None else {"solver_iterations": solver[0], "ls_iterations": solver[1]}
+    if max_contacts is not None:
+        override["max_contacts"] = max_contacts
     env = Env(EnvConfig.from_dict(override), backend=backend)  # from_dict validates the override
     key = jax.random.key(0)
     s = env.reset(key, batch=batch)
@@ -127,7 +130,7 @@ def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, refere
     out = {"backend": backend, "device": device_name(), "batch": batch, "steps": steps,
            "substeps": env.cfg.substeps, "seconds": seconds, "control_steps_per_s": ctrl_sps,
            "physics_steps_per_s": ctrl_sps * env.cfg.substeps, "compile_s": compile_s,
-           "solver": [env.cfg.solver_iterations, env.cfg.ls_iterations]}
+           "solver": [env.cfg.solver_iterations, env.cfg.ls_iterations], "max_contacts": env.cfg.max_contacts}
     if reference:
         ref = _reference_native(env, batch, min(steps, 100))
         out["reference_physics_steps_per_s"] = ref

@@ -29,6 +29,11 @@ class EnvConfig:
     # 1 natively; at 6 / 8 in 3 (README, "Results" under Evaluation)
     solver_iterations: int = 6
     ls_iterations: int = 8
+    # MJX only: at most this many contacts per friction dimension (condim 1, condim 3) enter the
+    # solver, the nearest first (MJX's `max_contact_points`); 0 keeps every candidate slot (79,
+    # 222 constraint rows). MJX solves a fixed-size problem, so the slots that are far apart cost
+    # as much as touching ones; native MuJoCo keeps only real contacts whatever this says.
+    max_contacts: int = 0
     max_steps: int = 300              # episode limit
     # robot
     robot_speed: float = 0.15         # m/s, end-effector translation limit
@@ -172,6 +177,8 @@ class EnvConfig:
             raise ValueError("env.substeps, env.max_steps and env.control_dt must be positive")
         if not (1 <= self.solver_iterations <= 100 and 1 <= self.ls_iterations <= 100):
             raise ValueError("env.solver_iterations and env.ls_iterations must be in [1, 100]")
+        if not 0 <= self.max_contacts <= 1000:
+            raise ValueError("env.max_contacts must be in [0, 1000] (0: every contact slot)")
         for lo, hi, name in ((self.robot_area_low, self.robot_area_high, "robot_area"),
                              (self.mover_area_low, self.mover_area_high, "mover_area")):
             if any(a >= b for a, b in zip(lo, hi)):

@@ -17,6 +17,7 @@ from typing import Any, Sequence
 
 import jax
 import jax.numpy as jnp
+import mujoco
 import numpy as np
 from flax import struct
 
@@ -69,6 +70,8 @@ class Env:
             m.opt.timestep = self.cfg.physics_dt
             m.opt.iterations = self.cfg.solver_iterations
             m.opt.ls_iterations = self.cfg.ls_iterations
+        cap = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_contact_points")
+        self.model.numeric_data[self.model.numeric_adr[cap]] = self.cfg.max_contacts or -1
         self.object_ids = jnp.asarray(objects.object_ids(objects_), jnp.int32)
         unknown = [p for p in patterns if p not in PATTERNS]
         if unknown:

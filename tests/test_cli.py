@@ -29,6 +29,11 @@ def test_bench_env_prints_figures_as_json():
     p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--solver", "3,5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)[0]["solver"] == [3, 5]
+    assert rows[0]["max_contacts"] == 0  # the config default: every contact slot
+    # --max-contacts reaches the environment's config (MJX reads it; native MuJoCo steps as before)
+    p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--max-contacts", "16", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)[0]["max_contacts"] == 16
 
 
 def test_env_check_reports_each_object():

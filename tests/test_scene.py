@@ -166,3 +166,19 @@ def test_the_physics_timestep_follows_the_config():
     assert {(m.opt.iterations, m.opt.ls_iterations) for m in models} == {(4, 7)}
     with pytest.raises(ValueError, match="solver_iterations"):
         EnvConfig.from_dict({"solver_iterations": 0})
+
+
+def test_the_contact_cap_sizes_the_mjx_problem():
+    """`env.max_contacts` caps the contacts per friction dimension that MJX's solver sees (the
+    nearest first); 0 keeps every candidate slot."""
+    from jax_env.config import EnvConfig
+    from jax_env.env import Env
+    sizes = {}
+    for cap in (16, 0):
+        impl = Env(EnvConfig(max_contacts=cap), backend="mjx").backend.data0._impl
+        sizes[cap] = (impl.contact.dist.shape[0], impl.efc_J.shape[0])
+    limits = 11  # joint-limit rows
+    assert sizes[0] == (79, 35 + 44 * 4 + limits)  # 35 frictionless (condim 1), 44 with friction
+    assert sizes[16] == (32, 16 + 16 * 4 + limits)
+    with pytest.raises(ValueError, match="max_contacts"):
+        EnvConfig.from_dict({"max_contacts": -1})

@@ -15,6 +15,10 @@
   <option timestep="0.005" iterations="6" ls_iterations="8" integrator="implicitfast" cone="pyramidal">
     <flag eulerdamp="disable"/>
   </option>
+  <!-- MJX reads this numeric (-1: every contact slot); jax_env sets it from env.max_contacts -->
+  <custom>
+    <numeric name="max_contact_points" data="-1"/>
+  </custom>
 
   <default>
     <default class="panda">

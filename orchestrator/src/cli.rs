@@ -350,6 +350,10 @@ pub struct BenchEnvArgs {
     /// env.ls_iterations of the config defaults), to time another setting in the same run.
     #[arg(long, value_delimiter = ',', value_name = "ITER,LS")]
     pub solver: Option<Vec<u32>>,
+    /// MJX only: at most this many contacts per friction dimension enter the solver, the
+    /// nearest first (0: every contact slot; default: env.max_contacts of the config defaults).
+    #[arg(long, value_name = "N")]
+    pub max_contacts: Option<u32>,
     #[arg(long)]
     pub json: bool,
 }
@@ -441,7 +445,8 @@ fn bench_env(py: Python<'_>, a: &BenchEnvArgs) -> Result<i32> {
             py,
             "bench_env",
             kwargs(json!({"backend": a.backend.name(), "batch": batch, "steps": a.steps,
-                          "reference": a.reference, "solver": a.solver})),
+                          "reference": a.reference, "solver": a.solver,
+                          "max_contacts": a.max_contacts})),
         )?;
         if !a.json {
             eprint!("{}", bench_table(std::slice::from_ref(&row)));

@@ -30,6 +30,9 @@ pub struct EnvBench {
     /// sessions 4-11).
     #[serde(default)]
     pub solver: Option<[u32; 2]>,
+    /// MJX's contact cap (`env.max_contacts`, 0: every slot; absent before session 36: 0).
+    #[serde(default)]
+    pub max_contacts: Option<u32>,
     #[serde(default)]
     pub reference_physics_steps_per_s: Option<f64>,
     #[serde(default)]
@@ -56,15 +59,19 @@ pub fn oracle_table(rows: &[OracleRow]) -> String {
 
 pub fn bench_table(rows: &[EnvBench]) -> String {
     let mut s = format!(
-        "{:<8} {:<28} {:>6} {:>6} {:>16} {:>16} {:>10}\n",
-        "backend", "device", "solver", "batch", "control steps/s", "physics steps/s", "vs native"
+        "{:<8} {:<28} {:>6} {:>8} {:>6} {:>16} {:>16} {:>10}\n",
+        "backend", "device", "solver", "contacts", "batch", "control steps/s", "physics steps/s", "vs native"
     );
     for r in rows {
         let ratio = r.ratio_to_reference.map(|x| format!("{x:.2}")).unwrap_or_else(|| "-".into());
         let solver = r.solver.map(|[i, l]| format!("{i}/{l}")).unwrap_or_else(|| "-".into());
+        let contacts = match r.max_contacts {
+            Some(n) if n > 0 => n.to_string(),
+            _ => "all".into(),
+        };
         s += &format!(
-            "{:<8} {:<28} {:>6} {:>6} {:>16.0} {:>16.0} {:>10}\n",
-            r.backend, r.device, solver, r.batch, r.control_steps_per_s, r.physics_steps_per_s, ratio
+            "{:<8} {:<28} {:>6} {:>8} {:>6} {:>16.0} {:>16.0} {:>10}\n",
+            r.backend, r.device, solver, contacts, r.batch, r.control_steps_per_s, r.physics_steps_per_s, ratio
         );
     }
     s
@@ -109,6 +116,11 @@ mod tests {
         assert!(bench_table(&[b]).contains("163840"));
         let b: EnvBench = serde_json::from_str(&json.replace("}", r#","solver":[6,8]}"#)).unwrap();
         assert_eq!(b.solver, Some([6, 8]));
-        assert!(bench_table(&[b]).contains(" 6/8 "));
+        assert!(b.max_contacts.is_none());
+        let t = bench_table(&[b]);
+        assert!(t.contains(" 6/8 ") && t.contains(" all "));
+        let b: EnvBench = serde_json::from_str(&json.replace("}", r#","max_contacts":16}"#)).unwrap();
+        assert_eq!(b.max_contacts, Some(16));
+        assert!(bench_table(&[b]).contains(" 16 "));
     }
 }
