@@ -10,6 +10,7 @@ import json
 import os
 import platform
 import time
+from typing import Any
 
 import jax
 import jax.numpy as jnp
@@ -89,6 +90,12 @@ def _reference_native(env: Env, batch: int, steps: int) -> float:
         r.rollout(m, datas, state, ctrl, nstep=nstep)
         dt = time.perf_counter() - t0
     return batch * nstep / dt
+
+
+def check_env(env: dict[str, Any]) -> str:
+    """Validates `[env]` settings (unknown keys, ranges) without building an environment."""
+    EnvConfig.from_dict(env)
+    return "true"
 
 
 def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, reference: bool = False,

@@ -51,6 +51,9 @@ def test_env_check_reports_each_object():
     (("bench", "env", "--batch", "0"), "positive batch sizes"),
     (("bench", "env", "--solver", "0,5"), "--solver ITER,LS: two numbers, each in [1, 100]"),
     (("bench", "env", "--solver", "6"), "--solver ITER,LS: two numbers, each in [1, 100]"),
+    (("bench", "env", "--backend", "native", "--max-contacts", "5000"), "env.max_contacts must be in [0, 1000]"),
+    (("eval", "--methods", "ukf_cp", "--env", "max_contact=16", "--out", "/nonexistent/grasparl-eval"),
+     "unknown env config key(s): max_contact"),
 ])
 def test_bad_input_gives_a_clear_error(args, message):
     p = run(*args)

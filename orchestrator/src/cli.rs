@@ -120,6 +120,10 @@ pub struct EvalArgs {
     pub policy: Vec<String>,
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// An `[env]` setting of the physics every method meets, KEY=VALUE (a TOML value, e.g.
+    /// `max_contacts=16`, `solver_iterations=10`; repeatable; part of the protocol).
+    #[arg(long, value_name = "KEY=VALUE")]
+    pub env: Vec<String>,
     #[command(flatten)]
     pub run: RunOpts,
     #[arg(long, default_value = "runs/eval/default")]
@@ -489,6 +493,10 @@ fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
     // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
     // its defaults, e.g. --seeds 3, refuse the run's policies); --resume on an empty --out starts one
     let p = if a.resume && a.out.join(PROTOCOL_FILE).is_file() { None } else { Some(eval_protocol(a)?) };
+    if let Some(p) = p.as_ref().filter(|p| !p.env.is_empty()) {
+        // before the run folder exists: a bad --env leaves nothing behind
+        let _: bool = bridge::call(py, "check_env", kwargs(json!({"env": p.env})))?;
+    }
     let (summary, wall) = eval(py, p, &a.out, a.redo_stale, a.quiet)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -566,6 +574,7 @@ fn eval_protocol(a: &EvalArgs) -> Result<crate::eval::Protocol> {
         baselines_config: a.run.config.clone(),
         cache: a.run.cache.clone(),
         command: std::env::args().collect::<Vec<_>>().join(" "),
+        env: crate::eval::parse_env(&a.env)?,
     };
     Ok(p)
 }
@@ -642,6 +651,7 @@ fn demo(py: Python<'_>, a: &DemoArgs) -> Result<i32> {
         obs: "state".into(),
         policy: vec![],
         seed: 0,
+        env: vec![],
         run: RunOpts::default(),
         // a finished demo reprints its results, a killed one continues, a first one starts; a
         // policy updated since (a pull) is evaluated again

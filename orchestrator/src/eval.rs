@@ -80,6 +80,28 @@ pub struct Protocol {
     pub baselines_config: Option<PathBuf>,
     pub cache: PathBuf,
     pub command: String,
+    /// `--env` settings of the environment (validated by the backend; none: its defaults).
+    #[serde(default, skip_serializing_if = "serde_json::Map::is_empty")]
+    pub env: serde_json::Map<String, serde_json::Value>,
+}
+
+/// `--env KEY=VALUE` pairs, each VALUE a TOML value (`16`, `true`, `"heading"`, `[0.1, 0.2]`).
+pub fn parse_env(pairs: &[String]) -> Result<serde_json::Map<String, serde_json::Value>> {
+    let mut out = serde_json::Map::new();
+    for pair in pairs {
+        let (k, v) = pair.split_once('=').with_context(|| format!("--env {pair:?}: expected KEY=VALUE"))?;
+        let k = k.trim();
+        if k.is_empty() {
+            bail!("--env {pair:?}: empty key");
+        }
+        let table: toml::Table =
+            toml::from_str(&format!("v = {v}")).with_context(|| format!("--env {pair:?}: {v:?} is not a TOML value"))?;
+        let value = serde_json::to_value(&table["v"])?;
+        if out.insert(k.to_string(), value).is_some() {
+            bail!("--env {k}: given twice");
+        }
+    }
+    Ok(out)
 }
 
 /// One episode of `results.csv`.
@@ -275,7 +297,7 @@ pub fn devices(timings: &[UnitTiming]) -> String {
 
 /// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
 pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quiet: bool) -> Result<Outcome> {
-    let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend}).to_string())?;
+    let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend, "env": p.env}).to_string())?;
     let pats: Vec<usize> = p.patterns.iter().map(|n| b.pattern_id(n)).collect::<Result<_>>()?;
     let names: Vec<String> =
         if p.objects.iter().any(|o| o == "all") { b.info.objects.clone() } else { p.objects.clone() };
@@ -654,6 +676,21 @@ pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, redo_stale: bool, q
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn env_settings_parse_as_toml_values_and_bad_ones_say_why() {
+        let m = parse_env(&["max_contacts=16".into(), "mover_action=\"heading\"".into(), "target_z=[-0.1, 0.2]".into()])
+            .unwrap();
+        assert_eq!(m["max_contacts"], serde_json::json!(16));
+        assert_eq!(m["mover_action"], serde_json::json!("heading"));
+        assert_eq!(m["target_z"], serde_json::json!([-0.1, 0.2]));
+        assert!(parse_env(&[]).unwrap().is_empty());
+        for (bad, why) in [("max_contacts", "KEY=VALUE"), ("=3", "empty key"), ("a=heading", "not a TOML value")] {
+            let e = parse_env(&[bad.into()]).unwrap_err().to_string();
+            assert!(e.contains(why), "{bad}: {e}");
+        }
+        assert!(parse_env(&["a=1".into(), "a=2".into()]).unwrap_err().to_string().contains("given twice"));
+    }
 
     #[test]
     fn a_policy_carries_its_env_metadata_and_a_broken_one_is_refused() {
