@@ -94,8 +94,8 @@ pub fn parse_env(pairs: &[String]) -> Result<serde_json::Map<String, serde_json:
         if k.is_empty() {
             bail!("--env {pair:?}: empty key");
         }
-        let table: toml::Table =
-            toml::from_str(&format!("v = {v}")).with_context(|| format!("--env {pair:?}: {v:?} is not a TOML value"))?;
+        let table: toml::Table = toml::from_str(&format!("v = {v}"))
+            .with_context(|| format!("--env {pair:?}: {v:?} is not a TOML value"))?;
         let value = serde_json::to_value(&table["v"])?;
         if out.insert(k.to_string(), value).is_some() {
             bail!("--env {k}: given twice");
@@ -679,8 +679,9 @@ mod tests {
 
     #[test]
     fn env_settings_parse_as_toml_values_and_bad_ones_say_why() {
-        let m = parse_env(&["max_contacts=16".into(), "mover_action=\"heading\"".into(), "target_z=[-0.1, 0.2]".into()])
-            .unwrap();
+        let m =
+            parse_env(&["max_contacts=16".into(), "mover_action=\"heading\"".into(), "target_z=[-0.1, 0.2]".into()])
+                .unwrap();
         assert_eq!(m["max_contacts"], serde_json::json!(16));
         assert_eq!(m["mover_action"], serde_json::json!("heading"));
         assert_eq!(m["target_z"], serde_json::json!([-0.1, 0.2]));
