@@ -70,6 +70,7 @@ class Env:
             m.opt.timestep = self.cfg.physics_dt
             m.opt.iterations = self.cfg.solver_iterations
             m.opt.ls_iterations = self.cfg.ls_iterations
+        # the cached scene model is shared: every Env sets the cap before its MJX backend copies it
         cap = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_contact_points")
         self.model.numeric_data[self.model.numeric_adr[cap]] = self.cfg.max_contacts or -1
         self.object_ids = jnp.asarray(objects.object_ids(objects_), jnp.int32)
