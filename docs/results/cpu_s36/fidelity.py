@@ -1,7 +1,9 @@
 """Session 36 (issue 2): does capping MJX's contacts (`env.max_contacts`) change the physics a
-policy meets? Session 11's check: the H100-trained vanilla RL policy on the Rubik's cube, speed
-intervals ending 0.1 / 0.3 / 0.5, the four test patterns, 16 episodes each (192), on MJX (this
-CPU) at each cap and on native MuJoCo; success and fall-offs per setting.
+policy meets? Session 11's check (there with the H100-trained policy; here, by default, the
+shipped vanilla RL policy): per object, speed intervals ending 0.1 / 0.3 / 0.5, the four test
+patterns, 16 episodes each (192), on MJX (this CPU) at each cap and on native MuJoCo; success and
+fall-offs per setting. (Written before `grasparl eval --env` existed, which now runs such a check
+on the protocol's own episodes, e.g. `--env max_contacts=16 --backend mjx`.)
 
 usage: .venv/bin/python docs/results/cpu_s36/fidelity.py [POLICY] [OBJECTS] [SETTINGS]
        (defaults: policies/vanilla_rl/robot.safetensors rubiks_cube 0,16,native; a setting is
