@@ -13,6 +13,7 @@ the reset for bootstrapping.
 
 from __future__ import annotations
 
+import copy
 from typing import Any, Sequence
 
 import jax
@@ -59,7 +60,8 @@ class Env:
                  objects_: Sequence[str] | str = "all", patterns: Sequence[str] = TRAIN_PATTERNS,
                  trajectories: Sequence[str] = (), nthread: int | None = None):
         self.cfg = cfg or EnvConfig()
-        self.model = scene.load_model()
+        # a copy: the settings below are this Env's, never the cached scene's (nor another Env's)
+        self.model = copy.deepcopy(scene.load_model())
         self.layout = scene.layout(self.model)
         self.chain = scene.chain(self.model)
         self.object_models = objects.compile_object_models(scene.SCENE_XML)
@@ -70,7 +72,6 @@ class Env:
             m.opt.timestep = self.cfg.physics_dt
             m.opt.iterations = self.cfg.solver_iterations
             m.opt.ls_iterations = self.cfg.ls_iterations
-        # the cached scene model is shared: every Env sets the cap before its MJX backend copies it
         cap = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_contact_points")
         self.model.numeric_data[self.model.numeric_adr[cap]] = self.cfg.max_contacts or -1
         self.object_ids = jnp.asarray(objects.object_ids(objects_), jnp.int32)

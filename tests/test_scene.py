@@ -164,6 +164,10 @@ def test_the_physics_timestep_follows_the_config():
     assert [m.opt.timestep for m in models] == [0.01] * (1 + len(objects.OBJECTS))
     assert env.backend.models[0].opt.timestep == 0.01
     assert {(m.opt.iterations, m.opt.ls_iterations) for m in models} == {(4, 7)}
+    # the settings are this Env's: the cached scene model keeps the MJCF's
+    fresh, cached = mujoco.MjModel.from_xml_path(str(scene.SCENE_XML)), scene.load_model()
+    assert (cached.opt.timestep, cached.opt.iterations, cached.opt.ls_iterations) == (
+        fresh.opt.timestep, fresh.opt.iterations, fresh.opt.ls_iterations) != (0.01, 4, 7)
     with pytest.raises(ValueError, match="solver_iterations"):
         EnvConfig.from_dict({"solver_iterations": 0})
 
@@ -171,12 +175,16 @@ def test_the_physics_timestep_follows_the_config():
 def test_the_contact_cap_sizes_the_mjx_problem():
     """`env.max_contacts` caps the contacts per friction dimension that MJX's solver sees (the
     nearest first); 0 keeps every candidate slot."""
+    from mujoco import mjx
+
     from jax_env.config import EnvConfig
     from jax_env.env import Env
     sizes = {}
     for cap in (16, 0):
         impl = Env(EnvConfig(max_contacts=cap), backend="mjx").backend.data0._impl
         sizes[cap] = (impl.contact.dist.shape[0], impl.efc_J.shape[0])
+        # a cap is its Env's alone: the cached scene model (and so the next Env) keeps every slot
+        assert mjx.make_data(mjx.put_model(scene.load_model()))._impl.contact.dist.shape[0] == 79
     limits = 11  # joint-limit rows
     assert sizes[0] == (79, 35 + 44 * 4 + limits)  # 35 frictionless (condim 1), 44 with friction
     assert sizes[16] == (32, 16 + 16 * 4 + limits)
