@@ -92,12 +92,6 @@ def _reference_native(env: Env, batch: int, steps: int) -> float:
     return batch * nstep / dt
 
 
-def check_env(env: dict[str, Any]) -> str:
-    """Validates `[env]` settings (unknown keys, ranges) without building an environment."""
-    EnvConfig.from_dict(env)
-    return "true"
-
-
 def bench_env(backend: str = "auto", batch: int = 1024, steps: int = 200, reference: bool = False,
               solver: list[int] | None = None, max_contacts: int | None = None) -> str:
     """Full environment control steps/s with scripted movers and uniform random robot actions;

@@ -493,10 +493,6 @@ fn eval_cmd(py: Python<'_>, a: &EvalArgs) -> Result<i32> {
     // a resumed evaluation runs its own protocol, so the command line need not repeat it (nor can
     // its defaults, e.g. --seeds 3, refuse the run's policies); --resume on an empty --out starts one
     let p = if a.resume && a.out.join(PROTOCOL_FILE).is_file() { None } else { Some(eval_protocol(a)?) };
-    if let Some(p) = p.as_ref().filter(|p| !p.env.is_empty()) {
-        // before the run folder exists: a bad --env leaves nothing behind
-        let _: bool = bridge::call(py, "check_env", kwargs(json!({"env": p.env})))?;
-    }
     let (summary, wall) = eval(py, p, &a.out, a.redo_stale, a.quiet)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

@@ -295,8 +295,17 @@ pub fn devices(timings: &[UnitTiming]) -> String {
     }
 }
 
-/// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
-pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quiet: bool) -> Result<Outcome> {
+/// The backend of a protocol with its patterns, objects and baselines config resolved: built
+/// before a new run folder is written, so that a bad `--env`, pattern or object leaves none.
+pub struct Prepared<'py> {
+    b: PyBackend<'py>,
+    pats: Vec<usize>,
+    names: Vec<String>,
+    objs: Vec<usize>,
+    cfg: BaselinesConfig,
+}
+
+pub fn prepare<'py>(py: Python<'py>, p: &Protocol) -> Result<Prepared<'py>> {
     let b = PyBackend::new(py, &serde_json::json!({"backend": p.backend, "env": p.env}).to_string())?;
     let pats: Vec<usize> = p.patterns.iter().map(|n| b.pattern_id(n)).collect::<Result<_>>()?;
     let names: Vec<String> =
@@ -306,6 +315,12 @@ pub fn evaluate(py: Python<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quie
         Some(path) => BaselinesConfig::load(path)?,
         None => BaselinesConfig::default(),
     };
+    Ok(Prepared { b, pats, names, objs, cfg })
+}
+
+/// Runs (or resumes) the evaluation in `dir`; returns every episode's row.
+pub fn evaluate(prep: Prepared<'_>, p: &Protocol, dir: &Path, redo_stale: bool, quiet: bool) -> Result<Outcome> {
+    let Prepared { b, pats, names, objs, cfg } = prep;
     let mut plan = None;
     let mut rows = Vec::new();
     let mut timings = Vec::new();
@@ -657,13 +672,16 @@ pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, redo_stale: bool, q
             if p.obs != "state" {
                 bail!("--obs {}: only the state mode (ground truth) exists so far; the visual mode is SPEC §7", p.obs);
             }
-            std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
-            save_json(&proto_path, &p)?;
             p
         }
     };
+    let prep = prepare(py, &p)?;
+    if !proto_path.is_file() {
+        std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
+        save_json(&proto_path, &p)?;
+    }
     let t0 = Instant::now();
-    let out = evaluate(py, &p, dir, redo_stale, quiet)?;
+    let out = evaluate(prep, &p, dir, redo_stale, quiet)?;
     let wall = t0.elapsed().as_secs_f64();
     write_csv(&dir.join("results.csv"), &out.rows)?;
     let summary = summarize(&out.rows, out.max_steps);
