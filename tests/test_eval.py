@@ -121,10 +121,15 @@ def test_eval_rejects_bad_arguments(tmp_path):
     for args, msg in [(["--methods", "nosuch"], "no policy"),
                       (["--methods", "ukf_cp", "--speed-ratios", "0.5:0.2"], "upper end"),
                       (["--methods", "ukf_cp", "--obs", "visual"], "state mode"),
-                      (["--methods", "ukf_cp", "--policy", "x=missing.safetensors"], "does not exist")]:
+                      (["--methods", "ukf_cp", "--policy", "x=missing.safetensors"], "does not exist"),
+                      # the backend's refusals come before the run folder is written
+                      (["--methods", "ukf_cp", "--env", "max_contacts=-1"], "max_contacts"),
+                      (["--methods", "ukf_cp", "--patterns", "zigzag"], "unknown pattern"),
+                      (["--methods", "ukf_cp", "--objects", "teapot"], "unknown object")]:
         r = subprocess.run(GRASPARL + ["eval", *args, "--out", str(tmp_path / "e")], cwd=ROOT, capture_output=True,
                            text=True, timeout=300, env={**os.environ})
         assert r.returncode != 0 and msg in r.stderr, (args, r.stderr)
+        assert not (tmp_path / "e").exists(), args  # a refused evaluation leaves nothing behind
 
 
 def test_record_writes_a_rerun_file_of_one_episode(tmp_path):
