@@ -33,7 +33,9 @@ class EnvConfig:
     # solver, the nearest first (MJX's `max_contact_points`); 0 keeps every candidate slot (79,
     # 222 constraint rows). MJX solves a fixed-size problem, so the slots that are far apart cost
     # as much as touching ones; native MuJoCo keeps only real contacts whatever this says.
-    max_contacts: int = 0
+    # 16 (32 contacts, 91 rows) since session 37: 1.46x the control steps/s at batch 8192 on an
+    # H200, no fidelity figure changed beyond noise on the CPU (docs/results/cpu_s36, gpu_s37).
+    max_contacts: int = 16
     max_steps: int = 300              # episode limit
     # robot
     robot_speed: float = 0.15         # m/s, end-effector translation limit

@@ -66,14 +66,15 @@ class Env:
         self.chain = scene.chain(self.model)
         self.object_models = objects.compile_object_models(scene.SCENE_XML)
         self.tables = objects.build_tables(self.object_models)
-        # the physics timestep and solver follow the config (control_dt / substeps, solver and
-        # line-search iterations), not the MJCF's defaults
+        # the physics timestep, solver and contact cap follow the config (control_dt / substeps,
+        # solver and line-search iterations, max_contacts), not the MJCF's defaults; every model
+        # gets all of them, so the object models differ from the template only in the object
+        cap = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_contact_points")
         for m in [self.model, *self.object_models]:
             m.opt.timestep = self.cfg.physics_dt
             m.opt.iterations = self.cfg.solver_iterations
             m.opt.ls_iterations = self.cfg.ls_iterations
-        cap = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_NUMERIC, "max_contact_points")
-        self.model.numeric_data[self.model.numeric_adr[cap]] = self.cfg.max_contacts or -1
+            m.numeric_data[m.numeric_adr[cap]] = self.cfg.max_contacts or -1  # MJX reads it, MuJoCo not
         self.object_ids = jnp.asarray(objects.object_ids(objects_), jnp.int32)
         unknown = [p for p in patterns if p not in PATTERNS]
         if unknown:

@@ -29,11 +29,11 @@ def test_bench_env_prints_figures_as_json():
     p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--solver", "3,5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)[0]["solver"] == [3, 5]
-    assert rows[0]["max_contacts"] == 0  # the config default: every contact slot
+    assert rows[0]["max_contacts"] == 16  # the config default: the 16 nearest per friction dimension
     # --max-contacts reaches the environment's config (MJX reads it; native MuJoCo steps as before)
-    p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--max-contacts", "16", "--json")
+    p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--max-contacts", "0", "--json")
     assert p.returncode == 0, p.stderr
-    assert json.loads(p.stdout)[0]["max_contacts"] == 16
+    assert json.loads(p.stdout)[0]["max_contacts"] == 0
 
 
 def test_env_check_reports_each_object():
