@@ -10,7 +10,6 @@ import json
 import os
 import platform
 import time
-from typing import Any
 
 import jax
 import jax.numpy as jnp

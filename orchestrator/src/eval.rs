@@ -661,6 +661,7 @@ pub fn table(s: &Summary) -> String {
 /// protocol it saved (`--resume`), so the command line need not repeat it.
 pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, redo_stale: bool, quiet: bool) -> Result<(Summary, f64)> {
     let proto_path = dir.join(PROTOCOL_FILE);
+    let new = p.is_some();
     let p = match p {
         None => load_json::<Protocol>(&proto_path)
             .with_context(|| format!("resuming the evaluation in {}", dir.display()))?,
@@ -676,7 +677,7 @@ pub fn eval(py: Python<'_>, p: Option<Protocol>, dir: &Path, redo_stale: bool, q
         }
     };
     let prep = prepare(py, &p)?;
-    if !proto_path.is_file() {
+    if new {
         std::fs::create_dir_all(dir.join("units")).with_context(|| format!("creating {}", dir.display()))?;
         save_json(&proto_path, &p)?;
     }
