@@ -24,11 +24,13 @@ class EnvConfig:
     # timing
     control_dt: float = 0.05          # s per control step
     substeps: int = 10                # physics steps per control step (timestep 0.005 s)
-    # constraint solver (Newton) of every backend. MJX needs more than native MuJoCo for the same
-    # contacts: at 3 / 5 a cube on the moving plate fell off in 14 of 192 episodes on MJX against
-    # 1 natively; at 6 / 8 in 3 (README, "Results" under Evaluation)
-    solver_iterations: int = 6
-    ls_iterations: int = 8
+    # constraint solver (Newton) of every backend. MJX runs every iteration (native MuJoCo stops
+    # once converged) and needs at least 4 Newton iterations: with 3 (and 5 or 8 line searches) the
+    # shipped vanilla policy's cube fell off the moving plate in 44-45 of 192 episodes on MJX
+    # against 10-15 with 4 to 6 (4 / 4, 4 / 6, 4 / 8 alike); 4 / 6 since session 39, 1.26x the
+    # control steps/s of 6 / 8 on an H100 (docs/results/cpu_s38, gpu_s38, README "Solver")
+    solver_iterations: int = 4
+    ls_iterations: int = 6
     # MJX only: at most this many contacts per friction dimension (condim 1, condim 3) enter the
     # solver, the nearest first (MJX's `max_contact_points`); 0 keeps every candidate slot (79,
     # 222 constraint rows). MJX solves a fixed-size problem, so the slots that are far apart cost

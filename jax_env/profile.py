@@ -1,17 +1,23 @@
 """Times the parts of one MJX environment step separately (where does the step's time go?).
 
-    python -m jax_env.profile --batch 4096 [--parts bare,env,settle] [--settle 20]
+    python -m jax_env.profile --batch 4096 [--parts variants,env,settle] [--settle 20]
 
-Prints one JSON object: seconds per control step of bare physics (10 MJX steps), physics
-without sensors, with fewer solver iterations, the environment's own physics step (with the
-per-environment object), and the game logic before (controls, IK, movers) and after
-(observations, rewards, auto-reset) physics; and the physics step again after `--settle`
-random steps, when contacts are active.
+Prints one JSON object, seconds per control step (10 MJX steps) of:
+- `variants`: the environment's own physics step (its solver, timestep and contact cap, the
+  per-environment object) as it is and with one part switched off (the constraint solver;
+  contacts, i.e. collision and contact rows; all but one solver and line-search iteration), so
+  that the differences split the step into kinematics and dynamics, collision and solver; from
+  the state after `--settle` random steps (the reset state with `--settle 0`, where the objects
+  have not yet touched the plate);
+- `env`: that step from the reset state, and the game logic before (controls, IK, movers) and
+  after (observations, rewards, auto-reset) physics;
+- `settle`: the step again after `--settle` random steps, when contacts are active.
 """
 
 from __future__ import annotations
 
 import argparse
+import copy
 import json
 import sys
 import time
@@ -19,14 +25,12 @@ from typing import Any, Callable
 
 import jax
 import jax.numpy as jnp
-import mujoco
 
-from . import scene
 from .config import EnvConfig
 from .env import Env
 
 
-PARTS = ("bare", "env", "settle")
+PARTS = ("variants", "env", "settle")
 
 
 def _time(f: Callable[[Any], Any], x: Any, reps: int = 3) -> dict[str, float]:
@@ -39,23 +43,47 @@ def _time(f: Callable[[Any], Any], x: Any, reps: int = 3) -> dict[str, float]:
     return {"compile_s": compile_s, "seconds": (time.perf_counter() - t) / reps}
 
 
-def _physics(m: mujoco.MjModel, batch: int, substeps: int):
-    """Bare MJX steps of one model (no per-environment object), for comparison."""
+# each variant switches one part of the physics off; `iter1_ls1` keeps the solver's set-up (the
+# constraint rows, the first Newton step) and drops the iterations after it; `one_object` gives
+# every environment the same object (no per-environment model fields: the cost of MJX model
+# batching)
+VARIANTS = ("default", "no_constraint", "no_contact", "iter1_ls1", "one_object")
+
+
+def physics_variant(mx: Any, name: str) -> Any:
+    """The MJX model `mx` with one part of the physics switched off (see VARIANTS)."""
+    from mujoco.mjx._src.types import DisableBit
+
+    o = mx.opt
+    if name in ("default", "one_object"):
+        return mx
+    if name == "no_constraint":
+        return mx.replace(opt=o.replace(disableflags=o.disableflags | DisableBit.CONSTRAINT))
+    if name == "no_contact":
+        return mx.replace(opt=o.replace(disableflags=o.disableflags | DisableBit.CONTACT))
+    if name == "iter1_ls1":
+        return mx.replace(opt=o.replace(iterations=1, ls_iterations=1))
+    raise ValueError(f"unknown physics variant {name!r}; choose from {', '.join(VARIANTS)}")
+
+
+def _physics(env: Env, mx: Any, phys: Any, one_object: bool = False):
+    """The environment's own physics step (per-environment object, sensors over the substeps)
+    with the MJX model `mx` (a variant of the environment's), and the states `phys` moved into
+    data of `mx`'s sizes (a variant without constraints has no constraint rows). With
+    `one_object` the object id is one number for the whole batch, so the model is not batched."""
     from mujoco import mjx
 
-    mx = mjx.put_model(m)
-    d = jax.vmap(lambda _: mjx.make_data(mx))(jnp.arange(batch))
-
-    def run(d):
-        return jax.lax.scan(lambda d, _: (jax.vmap(lambda x: mjx.step(mx, x))(d), ()), d, None, length=substeps)[0]
-
-    return jax.jit(run), d
+    backend = copy.copy(env.backend)
+    backend.model = mx
+    d0 = mjx.make_data(mx)
+    d = jax.vmap(lambda q, v: d0.replace(qpos=q, qvel=v))(phys.qpos, phys.qvel)
+    return jax.jit(jax.vmap(backend.step_one, in_axes=(0, 0, None if one_object else 0))), d
 
 
 def profile(batch: int, settle: int = 0, parts: tuple[str, ...] = PARTS) -> dict[str, dict[str, float]]:
-    """Times the requested parts (`bare`: MJX steps of the plain scene and two variants; `env`:
-    the environment's own pieces; `settle`: its physics step after `settle` random steps). Each
-    result is also printed to stderr as it comes, so a run cut short still reports."""
+    """Times the requested parts (`variants`: the environment's physics step and its variants;
+    `env`: the environment's own pieces; `settle`: its physics step after `settle` random steps).
+    Each result is also printed to stderr as it comes, so a run cut short still reports."""
     unknown = sorted(set(parts) - set(PARTS))
     if unknown:
         raise ValueError(f"unknown part(s) {', '.join(unknown)}; choose from {', '.join(PARTS)}")
@@ -66,43 +94,38 @@ def profile(batch: int, settle: int = 0, parts: tuple[str, ...] = PARTS) -> dict
         out[name] = r
         print(json.dumps({name: r}), file=sys.stderr, flush=True)
 
-    if "bare" in parts:
-        m = scene.load_model()
-        f, d = _physics(m, batch, cfg.substeps)
-        record("physics", _time(f, d))
-        spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
-        for sn in list(spec.sensors):
-            spec.delete(sn)
-        f, d = _physics(spec.compile(), batch, cfg.substeps)
-        record("physics_no_sensors", _time(f, d))
-        spec = mujoco.MjSpec.from_file(str(scene.SCENE_XML))
-        spec.option.iterations, spec.option.ls_iterations = 2, 4
-        f, d = _physics(spec.compile(), batch, cfg.substeps)
-        record("physics_iter2_ls4", _time(f, d))
-    if not ({"env", "settle"} & set(parts)):
-        return out
     env = Env(cfg, backend="mjx")
     s = env.reset(jax.random.key(0), batch=batch)
     a = jnp.zeros((batch, 5))
     pre = jax.jit(lambda g: env._pre(g, a, None, scripted=True))
+    step = jax.jit(jax.vmap(env.backend.step_one))
+    settled = None
+    if settle and ({"variants", "settle"} & set(parts)):
+        # objects resting on the plate and a moving robot: contacts are active and the
+        # constraint solver has work in every environment
+        def body(s, k):
+            return env._step_mjx(s, jax.random.uniform(k, (batch, 5), minval=-1, maxval=1), None, scripted=True), ()
+
+        settled = jax.jit(lambda s: jax.lax.scan(body, s, jax.random.split(jax.random.key(1), settle))[0])(s)
+    if "variants" in parts:
+        src = settled if settled is not None else s
+        g, c = pre(src.game)
+        for name in VARIANTS:
+            one = name == "one_object"
+            f, d = _physics(env, physics_variant(env.backend.model, name), src.phys, one)
+            ids = g.obj_id[0] if one else g.obj_id
+            record(f"physics_{name}", _time(lambda p: f(p, c, ids), d))
     gm, ctrl = pre(s.game)
     # the environment's own physics step: per-environment object, sensors over the substeps
-    step = jax.jit(jax.vmap(env.backend.step_one))
     if "env" in parts:
         record("game_pre", _time(pre, s.game))
         record("physics_env_backend", _time(lambda p: step(p, ctrl, gm.obj_id), s.phys))
         res = step(s.phys, ctrl, gm.obj_id)
         post = jax.jit(env._post)
         record("game_post", _time(lambda g: post(g, *res[1:]), gm))
-    if settle and "settle" in parts:
-        # the same physics step once objects rest on the plate and the robot moves: contacts
-        # are active and the constraint solver runs its iterations
-        def body(s, k):
-            return env._step_mjx(s, jax.random.uniform(k, (batch, 5), minval=-1, maxval=1), None, scripted=True), ()
-
-        s = jax.jit(lambda s: jax.lax.scan(body, s, jax.random.split(jax.random.key(1), settle))[0])(s)
-        gm, ctrl = pre(s.game)
-        record("physics_env_backend_settled", _time(lambda p: step(p, ctrl, gm.obj_id), s.phys))
+    if settled is not None and "settle" in parts:
+        gm, ctrl = pre(settled.game)
+        record("physics_env_backend_settled", _time(lambda p: step(p, ctrl, gm.obj_id), settled.phys))
     return out
 
 

@@ -24,7 +24,7 @@ def test_bench_env_prints_figures_as_json():
     for r in rows:
         assert r["control_steps_per_s"] > 0 and r["physics_steps_per_s"] == pytest.approx(10 * r["control_steps_per_s"])
         assert 0 < r["ratio_to_reference"] < 5
-        assert r["solver"] == [6, 8]  # the config defaults
+        assert r["solver"] == [4, 6]  # the config defaults
     # --solver times another setting of the same model
     p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--solver", "3,5", "--json")
     assert p.returncode == 0, p.stderr

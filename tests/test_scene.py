@@ -110,8 +110,11 @@ def test_mjx_keeps_a_finger_pads_contact_with_the_can_off_its_centre(offset):
 
 
 def test_collision_masks_and_solver():
+    from jax_env.config import EnvConfig
     m = scene.load_model()
-    assert m.opt.iterations <= 10 and m.opt.ls_iterations <= 10
+    # the MJCF states the config's default solver, so a tool that loads the scene alone (a viewer,
+    # `mujoco.rollout` of the bare model) steps the same physics as the environment
+    assert (m.opt.iterations, m.opt.ls_iterations) == (EnvConfig().solver_iterations, EnvConfig().ls_iterations)
     assert m.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_EULERDAMP
     for g in range(m.ngeom):
         gt = m.geom_type[g]
@@ -190,3 +193,26 @@ def test_the_contact_cap_sizes_the_mjx_problem():
     assert sizes[16] == (32, 16 + 16 * 4 + limits)
     with pytest.raises(ValueError, match="max_contacts"):
         EnvConfig.from_dict({"max_contacts": -1})
+
+
+def test_the_profiles_physics_variants_each_switch_one_part_off():
+    """`python -m jax_env.profile`'s variants: what each removes from the MJX problem (the
+    constraint rows, the contacts, the solver iterations), the rest of the model unchanged."""
+    from mujoco import mjx
+
+    from jax_env.profile import VARIANTS, physics_variant
+    mx = mjx.put_model(scene.load_model())
+    rows = {}
+    for name in VARIANTS:
+        v = physics_variant(mx, name)
+        d = mjx.make_data(v)._impl
+        rows[name] = (d.contact.dist.shape[0], d.efc_J.shape[0], v.opt.iterations, v.opt.ls_iterations)
+        assert v.body_mass.shape == mx.body_mass.shape and v.opt.timestep == mx.opt.timestep
+    full = rows["default"]
+    assert full[:2] == (79, 222) and full[2:] == (mx.opt.iterations, mx.opt.ls_iterations)
+    assert rows["no_constraint"][1] == 0  # collision runs, nothing enters the solver
+    assert rows["no_contact"][:2] == (0, 11)  # the joint-limit rows stay
+    assert rows["iter1_ls1"] == full[:2] + (1, 1)
+    assert rows["one_object"] == full  # the same model; only the profile's batching differs
+    with pytest.raises(ValueError, match="unknown physics variant"):
+        physics_variant(mx, "no_gravity")
