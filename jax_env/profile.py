@@ -17,6 +17,7 @@ Prints one JSON object, seconds per control step (10 MJX steps) of:
 from __future__ import annotations
 
 import argparse
+import contextlib
 import copy
 import json
 import sys
@@ -130,6 +131,9 @@ def profile(batch: int, settle: int = 0, parts: tuple[str, ...] = PARTS) -> dict
 
 
 def main() -> None:
+    # MJX prints the failed import of its optional Warp backend to stdout, ahead of the JSON
+    with contextlib.redirect_stdout(sys.stderr):
+        import mujoco.mjx  # noqa: F401
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--batch", type=int, default=4096)
     ap.add_argument("--settle", type=int, default=20, help="random steps before the settled physics timing (0: skip)")
