@@ -74,6 +74,7 @@ class Backend:
             "objects": list(objects.NAMES),
             "patterns": list(PATTERNS),
             "max_steps": c.max_steps,
+            "physics": c.physics,
             "limits": {"control_dt": c.control_dt, "robot_speed": c.robot_speed,
                        "robot_yaw_rate": c.robot_yaw_rate, "area_low": list(c.robot_area_low),
                        "area_high": list(c.robot_area_high),

@@ -192,6 +192,14 @@ class EnvConfig:
     def physics_dt(self) -> float:
         return self.control_dt / self.substeps
 
+    @property
+    def physics(self) -> str:
+        """The settings that decide the physics an episode meets, defaults included: evaluation
+        units record it, so that a unit of an earlier default is not reused as if it were today's
+        (`grasparl eval --resume`)."""
+        keys = ("control_dt", "substeps", "solver_iterations", "ls_iterations", "max_contacts")
+        return " ".join(f"{k}={getattr(self, k)}" for k in keys)
+
 
 def speed_interval(k: int) -> tuple[float, float]:
     """The k-th of the ten speed-ratio intervals (0, 0.1], (0.1, 0.2] … (0.9, 1.0] (k = 1..10)."""

@@ -20,6 +20,7 @@ import pytest
 from safetensors.numpy import save_file
 
 from jax_env import game, learner
+from jax_env.config import EnvConfig
 from jax_env.learner import LearnerConfig
 from jax_env.trainer import POLICY_PREFIXES, flatten, from_map, to_map
 
@@ -69,6 +70,8 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     # each unit records where and how fast it ran; the report's throughput table sums them
     timings = [json.loads(u.read_text()) for u in sorted((full / "units").glob("*.json"))]
     assert len(timings) == 4 and all(t["episodes"] == 4 and t["seconds"] > 0 and t["device"] for t in timings)
+    # and on which physics, defaults included (the protocol holds only --env overrides)
+    assert {t["physics"] for t in timings} == {EnvConfig().physics}
     for m in ("ukf_cp", "untrained"):
         assert re.search(rf"<tr><td>{m}</td><td>[^<]+</td><td>2</td><td>8</td>", html), m
 
@@ -115,6 +118,13 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     assert err.count("evaluating it again") == 2, err
     assert (copied / "units" / "ukf_cp.seed0.arc.json").read_text() == ukf
     assert json.loads(out)["methods"]["ukf_cp"] == summary["methods"]["ukf_cp"]
+    # a unit of another default physics (the solver was 6 / 8 until session 39) is not reused
+    unit = copied / "units" / "ukf_cp.seed0.arc.json"
+    old = EnvConfig().physics.replace("solver_iterations=4", "solver_iterations=6")
+    unit.write_text(json.dumps(json.loads(ukf) | {"physics": old}))
+    p = _eval(copied, other, "--resume")
+    _, err = p.communicate(timeout=300)
+    assert p.returncode != 0 and "ukf_cp.seed0.arc.csv" in err and "other physics" in err, err
 
 
 def test_eval_rejects_bad_arguments(tmp_path):

@@ -21,6 +21,10 @@ pub struct BackendInfo {
     pub grasps: Vec<GraspSpec>,
     /// Each object's collision primitives (for the grasp database).
     pub shapes: Vec<Vec<Shape>>,
+    /// The physics settings the backend steps with, defaults included (`jax_env.config.
+    /// EnvConfig.physics`), e.g. `substeps=10 ...`: evaluation units record it.
+    #[serde(default)]
+    pub physics: String,
 }
 
 /// One environment step's outcome for the batch.

@@ -171,6 +171,11 @@ pub struct UnitTiming {
     /// (units written before session 22 have none and are trusted).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub source: Option<String>,
+    /// The physics settings it ran on (`BackendInfo::physics`): the protocol records only the
+    /// `--env` overrides, so a unit of an earlier default (the solver was 6 / 8 until session 39)
+    /// is found here (units written before session 39 have none and are trusted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<String>,
 }
 
 /// FNV-1a of a file's bytes: a content fingerprint, stable across Rust versions.
@@ -199,13 +204,14 @@ fn policy_file<'a>(m: &Method, files: &'a [PathBuf], s: u32, seeds: u32) -> Resu
 }
 
 /// A unit found on disk must be the one this protocol would run: its rows (method, seed,
-/// pattern, episode count) and, where recorded, its source. `Err` says what differs.
+/// pattern, episode count) and, where recorded, its source and physics. `Err` says what differs.
 fn check_unit(
     file: &Path,
     rows: &[Row],
     timing: Option<&UnitTiming>,
     expect: (&str, u32, &str, usize),
     source: &str,
+    physics: &str,
 ) -> Result<(), String> {
     let (method, seed, pattern, n) = expect;
     if rows.len() != n || rows.iter().any(|r| r.method != method || r.seed != seed || r.pattern != pattern) {
@@ -215,9 +221,12 @@ fn check_unit(
             rows.len(),
         ));
     }
-    match timing.and_then(|t| t.source.as_deref()) {
-        Some(found) if found != source => {
-            Err(format!("{} was evaluated with another {method} ({found}, now {source})", file.display()))
+    if let Some(found) = timing.and_then(|t| t.source.as_deref()).filter(|f| *f != source) {
+        return Err(format!("{} was evaluated with another {method} ({found}, now {source})", file.display()));
+    }
+    match timing.and_then(|t| t.physics.as_deref()) {
+        Some(found) if found != physics => {
+            Err(format!("{} was evaluated on other physics ({found}; now {physics})", file.display()))
         }
         _ => Ok(()),
     }
@@ -339,7 +348,8 @@ pub fn evaluate(prep: Prepared<'_>, p: &Protocol, dir: &Path, redo_stale: bool, 
                     // units written before timings were recorded have none
                     let tf = file.with_extension("json");
                     let timing = if tf.is_file() { Some(load_json::<UnitTiming>(&tf)?) } else { None };
-                    match check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, per_unit), &source) {
+                    match check_unit(&file, &unit, timing.as_ref(), (&m.name, s, pat, per_unit), &source, &b.info.physics)
+                    {
                         Ok(()) => {
                             rows.extend(unit);
                             timings.extend(timing);
@@ -403,6 +413,7 @@ pub fn evaluate(prep: Prepared<'_>, p: &Protocol, dir: &Path, redo_stale: bool, 
                     episodes: unit.len(),
                     seconds: t0.elapsed().as_secs_f64(),
                     source: Some(source.clone()),
+                    physics: Some(b.info.physics.clone()),
                 };
                 save_json(&file.with_extension("json"), &timing)?;
                 write_csv(&file, &unit)?;
@@ -764,6 +775,7 @@ mod tests {
             episodes: e,
             seconds: s,
             source: None,
+            physics: None,
         };
         let ts = [t("a", "H100", 100, 2.0), t("b", "H100", 50, 1.0), t("a", "H100", 100, 3.0), t("a", "H200", 10, 1.0)];
         let g = throughput(&ts);
@@ -780,22 +792,30 @@ mod tests {
         let f = Path::new("units/m.seed0.arc.csv");
         let rows: Vec<Row> =
             (0..4).map(|i| Row { episode: i, ..row("m", "arc", 0.5, "sugar_box", i % 2 == 0, 9) }).collect();
-        let timing = |src: Option<&str>| UnitTiming {
+        let timing = |src: Option<&str>, physics: Option<&str>| UnitTiming {
             method: "m".into(),
             device: "cpu".into(),
             episodes: 4,
             seconds: 1.0,
             source: src.map(String::from),
+            physics: physics.map(String::from),
         };
-        let ok = timing(Some("policy:01"));
-        check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:01").unwrap();
-        // units from before sources were recorded are trusted
-        check_unit(f, &rows, None, ("m", 0, "arc", 4), "policy:01").unwrap();
-        check_unit(f, &rows, Some(&timing(None)), ("m", 0, "arc", 4), "policy:01").unwrap();
-        let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02").unwrap_err();
+        let (now, old) = ("solver 4/6", "solver 6/8");
+        let ok = timing(Some("policy:01"), Some(now));
+        check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        // units from before sources or physics were recorded are trusted
+        check_unit(f, &rows, None, ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        check_unit(f, &rows, Some(&timing(None, None)), ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        check_unit(f, &rows, Some(&timing(Some("policy:01"), None)), ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02", now).unwrap_err();
         assert!(err.contains("another m") && err.contains("policy:01"), "{err}");
+        // the same policy on another default physics
+        let err =
+            check_unit(f, &rows, Some(&timing(Some("policy:01"), Some(old))), ("m", 0, "arc", 4), "policy:01", now)
+                .unwrap_err();
+        assert!(err.contains("other physics") && err.contains(old) && err.contains(now), "{err}");
         for expect in [("m", 0, "arc", 8), ("m", 1, "arc", 4), ("m", 0, "oval", 4), ("n", 0, "arc", 4)] {
-            let err = check_unit(f, &rows, Some(&ok), expect, "policy:01").unwrap_err();
+            let err = check_unit(f, &rows, Some(&ok), expect, "policy:01", now).unwrap_err();
             assert!(err.contains("another protocol"), "{err}");
         }
         let dir = std::env::temp_dir().join(format!("grasparl_fp_{}", std::process::id()));
