@@ -210,7 +210,8 @@ class Trainer:
                            "max_steps": self.env_cfg.max_steps, "patterns": list(PATTERNS),
                            # written into every policy file, so that its actions stay read this way
                            # whatever later defaults become (EnvConfig.with_action_reading)
-                           "action_reading": {k: getattr(self.env_cfg, k) for k in ACTION_KEYS}})
+                           "action_reading": {k: getattr(self.env_cfg, k) for k in ACTION_KEYS},
+                           "physics": self.env_cfg.physics})
 
     # ------------------------------------------------------------------ phases and iterations
     def start(self, phase: str, reset_seed: int = 0) -> None:

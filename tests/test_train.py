@@ -233,8 +233,17 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     # (snapshot_every = 2: iteration 2 is the warm-up's, 4, 6 and 8 the mover's)
     assert [m.get("warmup", False) for m in its] == [True] * 3 + [False] * 9
     assert ["mover_policy_loss" in m for m in its[:8]] == [False] * 3 + [True] * 5
-    pool = json.loads((tmp_path / "run" / "state.json").read_text())["pools"][0]
+    state = json.loads((tmp_path / "run" / "state.json").read_text())
+    pool = state["pools"][0]
     assert pool["next_id"] == 3 and [m["iteration"] for m in pool["members"]] == [4, 6, 8]
+    # the run records its physics, defaults included; resumed after a default changed (here: the
+    # state says 6 Newton iterations), it stops and says where to pin the old value
+    from jax_env.config import EnvConfig
+    assert state["physics"] == EnvConfig().physics
+    old = state["physics"].replace("solver_iterations=4", "solver_iterations=6")
+    (tmp_path / "run" / "state.json").write_text(json.dumps(state | {"physics": old}))
+    r = _run(["train", "--resume", "--out", str(tmp_path / "run"), "--quiet"])
+    assert r.returncode != 0 and "solver_iterations=6" in r.stderr and "[env]" in r.stderr, r.stderr[-2000:]
     # [finetune] keep_better: the finetuned robot and the selected candidate were
     # scored on the same fresh episodes, the better one (ties: finetuned) is the shipped policy, and
     # a discarded finetuned robot is kept beside it

@@ -87,6 +87,10 @@ pub struct RunState {
     /// Per seed, after finetuning with `keep_better` (empty otherwise; absent in older states).
     #[serde(default)]
     pub kept: Vec<Kept>,
+    /// The physics the run trains on, defaults included (`TrainerInfo::physics`; absent in
+    /// states written before session 39, which are resumed unchecked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<String>,
 }
 
 /// The phase end at which `grasparl train --stop-after` stops.
@@ -96,6 +100,20 @@ pub enum StopAfter {
     Train,
     /// the selection of the best robot, before finetuning
     Selection,
+}
+
+/// A resumed run must train on the physics it started on: its `config.toml` holds only the
+/// `[env]` keys it was given, so a default changed since (the solver went from 6 / 8 to 4 / 6 in
+/// session 39) would otherwise switch the physics in the middle of the run.
+fn check_physics(recorded: Option<&str>, now: &str, config: &Path) -> Result<()> {
+    match recorded {
+        Some(was) if was != now => bail!(
+            "the run was trained on physics `{was}`, but its config now gives `{now}` (a default changed): \
+             add the differing keys to the [env] table of {} to resume it on its own physics",
+            config.display()
+        ),
+        _ => Ok(()),
+    }
 }
 
 pub struct TrainArgs {
@@ -801,6 +819,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         if st.version != STATE_VERSION {
             bail!("{}: state version {} (this build reads {STATE_VERSION})", dir.display(), st.version);
         }
+        check_physics(st.physics.as_deref(), &t.info.physics, &saved)?;
         st
     } else {
         RunState {
@@ -817,6 +836,7 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             rollbacks: 0,
             final_success_rate: Vec::new(),
             kept: Vec::new(),
+            physics: Some(t.info.physics.clone()),
         }
     };
     let wall_at_start = st.wall_s;
@@ -996,6 +1016,17 @@ pub fn bench_train(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_resumed_run_keeps_the_physics_it_started_on() {
+        let cfg = Path::new("runs/x/config.toml");
+        let (now, was) = ("substeps=10 solver_iterations=4", "substeps=10 solver_iterations=6");
+        check_physics(Some(now), now, cfg).unwrap();
+        // states from before session 39 recorded none
+        check_physics(None, now, cfg).unwrap();
+        let e = check_physics(Some(was), now, cfg).unwrap_err().to_string();
+        assert!(e.contains(was) && e.contains(now) && e.contains("runs/x/config.toml") && e.contains("[env]"), "{e}");
+    }
 
     #[test]
     fn several_host_flags_come_together_and_give_each_process_its_folder() {

@@ -30,6 +30,10 @@ pub struct TrainerInfo {
     /// Processes of a several-host run (`jax.distributed`; 1 for one host).
     #[serde(default = "one")]
     pub processes: u32,
+    /// The physics settings in force, defaults included (`jax_env.config.EnvConfig.physics`): a
+    /// run records them, so that `--resume` after a default changed does not switch physics.
+    #[serde(default)]
+    pub physics: String,
 }
 
 fn one() -> u32 {
