@@ -195,8 +195,8 @@ class EnvConfig:
     @property
     def physics(self) -> str:
         """The settings that decide the physics an episode meets, defaults included: evaluation
-        units record it, so that a unit of an earlier default is not reused as if it were today's
-        (`grasparl eval --resume`)."""
+        units and training states record it, so that a unit or run of an earlier default is not
+        reused or resumed as if it were today's (`grasparl eval --resume`, `train --resume`)."""
         keys = ("control_dt", "substeps", "solver_iterations", "ls_iterations", "max_contacts")
         return " ".join(f"{k}={getattr(self, k)}" for k in keys)
 

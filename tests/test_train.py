@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from jax_env import learner, selfplay
+from jax_env.config import EnvConfig
 from jax_env.trainer import check_config, flatten, from_map, to_map, unflatten
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
@@ -197,7 +198,7 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
         meta = f.metadata()
     assert json.loads(meta["learner"])["network"] == "lstm" and int(meta["env_steps"]) > 0
     # ... and every action key (defaults too), so that it is read the same way after a default changes
-    from jax_env.config import ACTION_KEYS, EnvConfig
+    from jax_env.config import ACTION_KEYS
     env_meta = json.loads(meta["env"])
     assert set(ACTION_KEYS) <= set(env_meta) and EnvConfig().with_action_reading(env_meta) == EnvConfig()
     listing = _run(["pool", "list", str(run)])
@@ -238,7 +239,6 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     assert pool["next_id"] == 3 and [m["iteration"] for m in pool["members"]] == [4, 6, 8]
     # the run records its physics, defaults included; resumed after a default changed (here: the
     # state says 6 Newton iterations), it stops and says where to pin the old value
-    from jax_env.config import EnvConfig
     assert state["physics"] == EnvConfig().physics
     old = state["physics"].replace("solver_iterations=4", "solver_iterations=6")
     (tmp_path / "run" / "state.json").write_text(json.dumps(state | {"physics": old}))
