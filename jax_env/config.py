@@ -27,17 +27,19 @@ class EnvConfig:
     # constraint solver (Newton) of every backend. MJX runs every iteration (native MuJoCo stops
     # once converged) and needs at least 4 Newton iterations: with 3 (and 5 or 8 line searches) the
     # shipped vanilla policy's cube fell off the moving plate in 44-45 of 192 episodes on MJX
-    # against 10-15 with 4 to 6 (4 / 4, 4 / 6, 4 / 8 alike); 4 / 6 since session 39, 1.26x the
-    # control steps/s of 6 / 8 on an H100 (docs/results/cpu_s38, gpu_s38, README "Solver")
+    # against 10-15 with 4 to 6 (4 / 4, 4 / 6, 4 / 8 alike); 4 / 4 since session 40 (4 / 6 in
+    # session 39, 6 / 8 before): 1.07x the control steps/s of 4 / 6 on an H100 with 16 contacts
+    # (docs/results/cpu_s38, cpu_s40, gpu_s38, gpu_s40, README "Solver")
     solver_iterations: int = 4
-    ls_iterations: int = 6
+    ls_iterations: int = 4
     # MJX only: at most this many contacts per friction dimension (condim 1, condim 3) enter the
     # solver, the nearest first (MJX's `max_contact_points`); 0 keeps every candidate slot (79,
     # 222 constraint rows). MJX solves a fixed-size problem, so the slots that are far apart cost
     # as much as touching ones; native MuJoCo keeps only real contacts whatever this says.
-    # 16 (32 contacts, 91 rows) since session 37: 1.46x the control steps/s at batch 8192 on an
-    # H200, no fidelity figure changed beyond noise on the CPU (docs/results/cpu_s36, gpu_s37).
-    max_contacts: int = 16
+    # 6 (12 contacts, 41 rows) since session 40, 16 (91 rows) in sessions 37-39: at 4 / 4,
+    # 155,855 control steps/s at batch 8192 on an H100 against 125,769 with 16, and the
+    # fidelity figures within noise of 16 or closer to native MuJoCo's (docs/results/cpu_s40).
+    max_contacts: int = 6
     max_steps: int = 300              # episode limit
     # robot
     robot_speed: float = 0.15         # m/s, end-effector translation limit

@@ -24,12 +24,12 @@ def test_bench_env_prints_figures_as_json():
     for r in rows:
         assert r["control_steps_per_s"] > 0 and r["physics_steps_per_s"] == pytest.approx(10 * r["control_steps_per_s"])
         assert 0 < r["ratio_to_reference"] < 5
-        assert r["solver"] == [4, 6]  # the config defaults
+        assert r["solver"] == [4, 4]  # the config defaults
     # --solver times another setting of the same model
     p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--solver", "3,5", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)[0]["solver"] == [3, 5]
-    assert rows[0]["max_contacts"] == 16  # the config default: the 16 nearest per friction dimension
+    assert rows[0]["max_contacts"] == 6  # the config default: the 6 nearest per friction dimension
     # --max-contacts reaches the environment's config (MJX reads it; native MuJoCo steps as before)
     p = run("bench", "env", "--batch", "8", "--steps", "5", "--backend", "native", "--max-contacts", "0", "--json")
     assert p.returncode == 0, p.stderr

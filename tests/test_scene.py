@@ -183,7 +183,7 @@ def test_the_contact_cap_sizes_the_mjx_problem():
     from jax_env.config import EnvConfig
     from jax_env.env import Env
     sizes = {}
-    for cap in (16, 0):
+    for cap in (6, 16, 0):
         impl = Env(EnvConfig(max_contacts=cap), backend="mjx").backend.data0._impl
         sizes[cap] = (impl.contact.dist.shape[0], impl.efc_J.shape[0])
         # a cap is its Env's alone: the cached scene model (and so the next Env) keeps every slot
@@ -191,6 +191,8 @@ def test_the_contact_cap_sizes_the_mjx_problem():
     limits = 11  # joint-limit rows
     assert sizes[0] == (79, 35 + 44 * 4 + limits)  # 35 frictionless (condim 1), 44 with friction
     assert sizes[16] == (32, 16 + 16 * 4 + limits)
+    assert sizes[6] == (12, 6 + 6 * 4 + limits)
+    assert Env(EnvConfig(), backend="mjx").backend.data0._impl.efc_J.shape[0] == 41  # the default, 6
     with pytest.raises(ValueError, match="max_contacts"):
         EnvConfig.from_dict({"max_contacts": -1})
 

@@ -12,7 +12,7 @@
 -->
 <mujoco model="grasparl_panda_plate">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.005" iterations="4" ls_iterations="6" integrator="implicitfast" cone="pyramidal">
+  <option timestep="0.005" iterations="4" ls_iterations="4" integrator="implicitfast" cone="pyramidal">
     <flag eulerdamp="disable"/>
   </option>
   <!-- MJX reads this numeric (-1: every contact slot); jax_env sets it from env.max_contacts -->
