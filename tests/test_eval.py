@@ -125,6 +125,11 @@ def test_killed_evaluation_resumes_to_the_same_summary(tmp_path):
     p = _eval(copied, other, "--resume")
     _, err = p.communicate(timeout=300)
     assert p.returncode != 0 and "ukf_cp.seed0.arc.csv" in err and "other physics" in err, err
+    # nor one written before units recorded their physics (session 39): the defaults changed since
+    unit.write_text(json.dumps({k: v for k, v in json.loads(ukf).items() if k != "physics"}))
+    p = _eval(copied, other, "--resume")
+    _, err = p.communicate(timeout=300)
+    assert p.returncode != 0 and "ukf_cp.seed0.arc.csv" in err and "records no physics" in err, err
 
 
 def test_eval_rejects_bad_arguments(tmp_path):

@@ -173,7 +173,8 @@ pub struct UnitTiming {
     pub source: Option<String>,
     /// The physics settings it ran on (`BackendInfo::physics`): the protocol records only the
     /// `--env` overrides, so a unit of an earlier default (the solver was 6 / 8 until session 39)
-    /// is found here (units written before session 39 have none and are trusted).
+    /// is found here. Units written before session 39 have none and are not reused: the defaults
+    /// have changed since (sessions 39 and 40), so their physics is unknown.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub physics: Option<String>,
 }
@@ -225,10 +226,12 @@ fn check_unit(
         return Err(format!("{} was evaluated with another {method} ({found}, now {source})", file.display()));
     }
     match timing.and_then(|t| t.physics.as_deref()) {
-        Some(found) if found != physics => {
-            Err(format!("{} was evaluated on other physics ({found}; now {physics})", file.display()))
-        }
-        _ => Ok(()),
+        Some(found) if found == physics => Ok(()),
+        Some(found) => Err(format!("{} was evaluated on other physics ({found}; now {physics})", file.display())),
+        None => Err(format!(
+            "{} records no physics (written before session 39; the default physics has changed since, now {physics})",
+            file.display()
+        )),
     }
 }
 
@@ -803,10 +806,13 @@ mod tests {
         let (now, old) = ("solver 4/6", "solver 6/8");
         let ok = timing(Some("policy:01"), Some(now));
         check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:01", now).unwrap();
-        // units from before sources or physics were recorded are trusted
-        check_unit(f, &rows, None, ("m", 0, "arc", 4), "policy:01", now).unwrap();
-        check_unit(f, &rows, Some(&timing(None, None)), ("m", 0, "arc", 4), "policy:01", now).unwrap();
-        check_unit(f, &rows, Some(&timing(Some("policy:01"), None)), ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        // a unit from before sources were recorded (session 22) is trusted as to what acted
+        check_unit(f, &rows, Some(&timing(None, Some(now))), ("m", 0, "arc", 4), "policy:01", now).unwrap();
+        // ... but not one from before physics was recorded (session 39): the defaults changed since
+        for t in [None, Some(timing(None, None)), Some(timing(Some("policy:01"), None))] {
+            let err = check_unit(f, &rows, t.as_ref(), ("m", 0, "arc", 4), "policy:01", now).unwrap_err();
+            assert!(err.contains("records no physics") && err.contains(now), "{err}");
+        }
         let err = check_unit(f, &rows, Some(&ok), ("m", 0, "arc", 4), "policy:02", now).unwrap_err();
         assert!(err.contains("another m") && err.contains("policy:01"), "{err}");
         // the same policy on another default physics
