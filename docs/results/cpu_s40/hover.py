@@ -21,11 +21,12 @@ with contextlib.redirect_stdout(sys.stderr):  # MJX prints its optional Warp bac
     import mujoco.mjx  # noqa: E402, F401
 
 import jax  # noqa: E402
+import jax.numpy as jnp  # noqa: E402
 import numpy as np  # noqa: E402
 from safetensors import safe_open  # noqa: E402
 from safetensors.numpy import load_file  # noqa: E402
 
-from jax_env import objects, selfplay  # noqa: E402
+from jax_env import learner, objects, selfplay  # noqa: E402
 from jax_env.backend import Backend  # noqa: E402
 from jax_env.config import PATTERNS, TEST_PATTERNS  # noqa: E402
 from jax_env.trainer import to_map  # noqa: E402
@@ -39,8 +40,6 @@ def hover(b: Backend, meta: dict, tensors: dict, obj: list, pat: list, lo: list,
     s = env.reset(jax.random.key(0), cells=cells)  # evaluate_policy's episodes (seed 0)
     key = jax.random.fold_in(jax.random.key(0), 7)
     act, book = selfplay.stepwise_eval_fns(env, reading)
-    import jax.numpy as jnp
-    from jax_env import learner
     n = len(obj)
     rc = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], n)
     f = jnp.zeros(n, bool)
