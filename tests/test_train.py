@@ -143,12 +143,30 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     assert any(e.get("event") == "rollback" and e["at_iteration"] == 1 for e in events)
     assert committed["rollbacks"] == 1
 
+    # resume to the end of training; then a selection stopped part-way by --max-minutes keeps the
+    # scores of the candidates it has scored. Here those are a made-up score of candidate 0 that no
+    # candidate can reach: the resumed selection keeping it shows that it went on from candidate 1.
+    r = _run(["train", "--out", str(run), "--resume", "--stop-after", "train", "--json"], env=env)
+    assert r.returncode == 0, r.stderr
+    st = _state(run)
+    assert st["phase"] == "selection" and st["iteration"] == 0 and len(st["candidates"]) >= 2
+    made_up = [{"candidate": 0, "success_rate": 2.0}] * 2
+    (run / "state.json").write_text(json.dumps(st | {"iteration": 1, "selected": made_up}))
+    r = _run(["train", "--out", str(run), "--resume", "--max-minutes", "0.0001", "--json"], env=env)
+    assert r.returncode == 0, r.stderr
+    # the deadline (6 ms) stops it at the check before candidate 1 or, where that check came
+    # sooner, before candidate 2: either way part-way, with the made-up score kept
+    part = _state(run)
+    assert not json.loads(r.stdout)["finished"] and part["phase"] == "selection"
+    assert part["iteration"] in (1, 2) and part["iteration"] < len(st["candidates"]) and part["selected"] == made_up
     # resume, stopping where finetuning starts (no opponent drawn yet), then finish; the second
     # resume repeats the start's config file and flag, which is the same effective config
     r = _run(["train", "--out", str(run), "--resume", "--stop-after", "selection", "--json"], env=env)
     assert r.returncode == 0, r.stderr
     stopped = json.loads(r.stdout)
-    assert not stopped["finished"] and stopped["phase"] == "finetune"
+    assert not stopped["finished"] and stopped["phase"] == "finetune" and stopped["selected"] == made_up
+    scored = [int(line.split("iteration ")[1].split()[0]) for line in r.stderr.splitlines() if line.startswith("selection: candidate")]
+    assert scored == [c["iteration"] for c in st["candidates"][part["iteration"]:]]
     assert _state(run)["iteration"] == 0 and _state(run)["opponents"] == [None, None]
     other = tmp_path / "other.toml"
     other.write_text(text.replace("finetune_env_steps = 128", "finetune_env_steps = 256"))

@@ -65,7 +65,8 @@ pub struct TrainCliArgs {
     /// Population-based finetuning: N robot seeds share one pool; the best is kept.
     #[arg(long)]
     pub population: Option<u32>,
-    /// Stop cleanly (with a checkpoint) after this many minutes; continue with --resume.
+    /// Stop cleanly (with a checkpoint) after this many minutes, between iterations or selection
+    /// candidates; continue with --resume.
     #[arg(long)]
     pub max_minutes: Option<f64>,
     /// Stop cleanly (with a checkpoint) at the end of this phase, e.g. to inspect the pool

@@ -71,7 +71,7 @@ pub struct Kept {
 pub struct RunState {
     pub version: u32,
     pub phase: Phase,
-    /// Iterations done in the current phase.
+    /// Iterations done in the current phase (in selection: candidates scored).
     pub iteration: u64,
     pub env_steps: u64,
     pub wall_s: f64,
@@ -543,16 +543,28 @@ impl<'py> Run<'py> {
             "device": self.t.info.device}))
     }
 
-    /// Scores every candidate on the selection slots; each seed keeps its best.
-    fn select(&mut self) -> Result<()> {
+    /// Scores the candidates on the selection slots, each seed keeping its best. `st.iteration`
+    /// counts the candidates scored, and a checkpoint (when due, and at the deadline) keeps the
+    /// scores so far: a selection stopped by `--max-minutes` or killed goes on from the next
+    /// candidate when resumed, instead of scoring them all again (minutes on a shared card).
+    /// Returns false when the deadline came first.
+    fn select(&mut self, deadline: Option<Instant>) -> Result<bool> {
+        if self.st.iteration == 0 {
+            self.st.selected = vec![Selected { candidate: None, success_rate: -1.0 }; self.seeds];
+        }
         let slots = self.selection_slots()?;
-        let mut best: Vec<Selected> = vec![Selected { candidate: None, success_rate: -1.0 }; self.seeds];
-        for (ci, c) in self.st.candidates.iter().enumerate() {
+        while (self.st.iteration as usize) < self.st.candidates.len() {
+            if self.t.agree(deadline.is_some_and(|d| Instant::now() >= d))? {
+                self.checkpoint()?;
+                return Ok(false);
+            }
+            let ci = self.st.iteration as usize;
+            let c = self.st.candidates[ci].clone();
             let maps = (0..self.seeds)
                 .map(|i| load_map(&self.candidate_path(&c.dir, i)))
                 .collect::<std::result::Result<Vec<_>, _>>()?;
             let r = self.t.evaluate(Some(&maps), &slots, self.cfg.run.seed)?;
-            for (i, b) in best.iter_mut().enumerate() {
+            for (i, b) in self.st.selected.iter_mut().enumerate() {
                 let sr = rate(&r.success[i]);
                 // ties go to the later candidate (more training)
                 if sr >= b.success_rate {
@@ -563,9 +575,13 @@ impl<'py> Run<'py> {
                 let srs: Vec<String> = (0..self.seeds).map(|i| format!("{:.2}", rate(&r.success[i]))).collect();
                 eprintln!("selection: candidate at iteration {} SR [{}]", c.iteration, srs.join(", "));
             }
+            self.st.iteration += 1;
+            let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
+            if self.t.agree(due)? {
+                self.checkpoint()?;
+            }
         }
-        self.st.selected = best;
-        Ok(())
+        Ok(true)
     }
 
     /// Each seed's selected candidate, as a parameter map.
@@ -884,7 +900,9 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                 }
             }
             Phase::Selection => {
-                run.select()?;
+                if !run.select(deadline)? {
+                    break false;
+                }
                 run.load_selected()?;
                 let ft = run.cfg.schedule.finetune_env_steps > 0;
                 run.st.phase = if ft { Phase::Finetune } else { Phase::Done };
