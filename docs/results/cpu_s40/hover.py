@@ -32,7 +32,11 @@ from jax_env.config import PATTERNS, TEST_PATTERNS  # noqa: E402
 from jax_env.trainer import to_map  # noqa: E402
 
 
-def hover(b: Backend, meta: dict, tensors: dict, obj: list, pat: list, lo: list, hi: list) -> dict:
+def trace(b: Backend, meta: dict, tensors: dict, obj: list, pat: list, lo: list, hi: list,
+          fields: dict | None = None) -> tuple:
+    """Roll a policy out on evaluate_policy's episodes (seed 0); returns the outcomes (finished,
+    success, length, collided, fell) and, per name of `fields` (a function of the game state),
+    its value on every step while the episode lives, stacked to [episodes, steps, ...]."""
     robot = b._policy(meta["learner"], tensors)
     reading = b._reading(meta["env"])
     env = b.env
@@ -44,33 +48,44 @@ def hover(b: Backend, meta: dict, tensors: dict, obj: list, pat: list, lo: list,
     rc = learner.init_carry(robot.cfg, s.game.obs_robot.shape[-1], n)
     f = jnp.zeros(n, bool)
     done, acc = jnp.ones(n, bool), (f, f, jnp.zeros(n, jnp.int32), f, f)
-    in_box, closed = [], []
+    fields = fields or {}
+    seen = {name: [] for name in fields}
     for k in jax.random.split(key, env.cfg.max_steps):
         live = ~np.asarray(acc[0])
         rc, a = act(robot, rc, s.game, done, k)
         s = env.step(s, a)
         # the step's state before any auto-reset is what the live slots' rewards saw
-        in_box.append(np.asarray(s.game.in_box) & live)
-        closed.append((np.asarray(s.game.closed_for) > 0) & live)
+        for name, fn in fields.items():
+            v = np.asarray(fn(s.game))
+            seen[name].append(v & live.reshape((n,) + (1,) * (v.ndim - 1)))
         done, acc = book(acc, s.game, s.final_t)
         if bool(np.asarray(acc[0]).all()):
             break
     finished, success, length, coll, fell = (np.asarray(x) for x in acc)
     length = np.where(finished, length, env.cfg.max_steps)
-    ib, cl = np.stack(in_box, 1), np.stack(closed, 1)
-    out = (~success) & (~fell) & (length >= env.cfg.max_steps)
+    return (finished, success, length, coll, fell), {name: np.stack(v, 1) for name, v in seen.items()}
+
+
+def hover(b: Backend, meta: dict, tensors: dict, obj: list, pat: list, lo: list, hi: list) -> dict:
+    (finished, success, length, coll, fell), seen = trace(
+        b, meta, tensors, obj, pat, lo, hi,
+        {"in_box": lambda g: g.in_box, "closed": lambda g: g.closed_for > 0})
+    ib, cl = seen["in_box"], seen["closed"]
+    out = (~success) & (~fell) & (length >= b.env.cfg.max_steps)
     rows = np.nonzero(out)[0]
     frac = lambda m, i, a=0: float(m[i, a:].mean()) if m.shape[1] > a else 0.0
-    return {"episodes": n, "success": float(success.mean()), "fell": int(fell.sum()), "timeouts": int(out.sum()),
+    return {"episodes": len(obj), "success": float(success.mean()), "fell": int(fell.sum()), "timeouts": int(out.sum()),
             "timeout_in_box": [round(frac(ib, i), 2) for i in rows],
             "timeout_in_box_last100": [round(frac(ib, i, ib.shape[1] - 100), 2) for i in rows],
             "timeout_closed": [round(frac(cl, i), 2) for i in rows],
             "success_mean_in_box": float(ib[success].sum() / max(1, length[success].sum()))}
 
 
-def main() -> None:
+def main(measure=hover, usage: str = __doc__) -> None:
+    """Runs `measure` (hover, or another function of trace's arguments) for each policy and object
+    of the command line and prints one JSON line each."""
     if len(sys.argv) < 3:
-        raise SystemExit(__doc__)
+        raise SystemExit(usage)
     names, policies = sys.argv[1].split(","), sys.argv[2:]
     if names == ["all"]:
         names = list(objects.NAMES)
@@ -83,7 +98,7 @@ def main() -> None:
                      for p in TEST_PATTERNS for h in (0.1, 0.3, 0.5) for _ in range(16)]
             obj, pat, lo, hi = (list(x) for x in zip(*slots))
             t0 = time.perf_counter()
-            r = hover(b, meta, tensors, obj, pat, lo, hi)
+            r = measure(b, meta, tensors, obj, pat, lo, hi)
             print(json.dumps({"policy": policy, "object": o, **r, "seconds": round(time.perf_counter() - t0, 1)}), flush=True)
 
 
