@@ -228,6 +228,15 @@ impl<'py> Run<'py> {
     }
 
     // ------------------------------------------------------------------ checkpoints
+    /// A checkpoint when `run.checkpoint_minutes` have passed since the last (every process agrees).
+    fn checkpoint_if_due(&mut self) -> Result<()> {
+        let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
+        if self.t.agree(due)? {
+            self.checkpoint()?;
+        }
+        Ok(())
+    }
+
     fn checkpoint(&mut self) -> Result<()> {
         let name = format!("{:012}_{:?}_{}", self.st.env_steps, self.st.phase, self.st.iteration).to_lowercase();
         let dir = self.dir.join("checkpoints").join(&name);
@@ -424,10 +433,7 @@ impl<'py> Run<'py> {
             if every > 0 && (self.st.iteration.is_multiple_of(every) || self.st.iteration == iters) {
                 self.monitor(phase)?;
             }
-            let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
-            if self.t.agree(due)? {
-                self.checkpoint()?;
-            }
+            self.checkpoint_if_due()?;
         }
         bar.finish_and_clear();
         Ok(true)
@@ -576,10 +582,7 @@ impl<'py> Run<'py> {
                 eprintln!("selection: candidate at iteration {} SR [{}]", c.iteration, srs.join(", "));
             }
             self.st.iteration += 1;
-            let due = self.last_ckpt.elapsed().as_secs_f64() >= self.cfg.run.checkpoint_minutes * 60.0;
-            if self.t.agree(due)? {
-                self.checkpoint()?;
-            }
+            self.checkpoint_if_due()?;
         }
         Ok(true)
     }
