@@ -36,7 +36,7 @@ from .env import Env
 from .learner import LearnerConfig, LearnerState
 
 TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
-                "distributed", "backend", "scripted_share"}
+                "distributed", "backend", "scripted_share", "finetune_env"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]
@@ -183,6 +183,10 @@ class Trainer:
         # environments split across the local devices (devices.py); 0 = all of them
         self.mesh = devices.make_mesh(int(cfg.get("devices", 0)), self.batch) if self.backend == "mjx" else None
         self.env = Env(self.env_cfg, backend=self.backend, patterns=patterns)
+        # `[finetune] env`: the finetuning phase's rewards, if they differ (same physics)
+        ft_cfg = self.env_cfg.with_rewards(cfg.get("finetune_env"))
+        self.env_finetune = self.env if ft_cfg is self.env_cfg else Env(ft_cfg, backend=self.backend,
+                                                                         patterns=patterns)
         probe = self.env.reset(jax.random.key(0), batch=1).game
         self.obs_robot, self.obs_mover = probe.obs_robot.shape[-1], probe.obs_mover.shape[-1]
         base = jax.random.key(self.seed)
@@ -196,7 +200,7 @@ class Trainer:
         self._iterate = jax.jit(self._iterate_all, static_argnames=("phase",))
         self._evaluate = jax.jit(self._evaluate_all, static_argnames=("steps",))
         self._learn_all_j = jax.jit(self._learn_all, static_argnames=("train_mover",))
-        self._native: dict[bool, selfplay.NativeRollout] = {}
+        self._native: dict[str, selfplay.NativeRollout] = {}
 
     # ------------------------------------------------------------------ what Rust asks once
     def info(self) -> str:
@@ -235,6 +239,10 @@ class Trainer:
             s, self.robot)
         self.carry = devices.shard(self.carry, self.mesh, B, axis=1)
 
+    def _env_of(self, phase: str) -> Env:
+        """The environment whose rewards a phase pays (`[finetune] env` for finetuning)."""
+        return self.env_finetune if phase == "finetune" else self.env
+
     def _mover_of(self, phase: str) -> LearnerState | None:
         """The learning mover, none (scripted movers) or the frozen pool opponent."""
         return {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[phase]
@@ -244,7 +252,7 @@ class Trainer:
         k_roll, k_r, k_m = jax.random.split(key, 3)
         train_mover = phase == "adversarial"
         robot = learner.set_learning_rate(robot, lr_r)
-        carry, seg_r, seg_m, stats = selfplay.rollout(self.env, robot, mover, carry, k_roll, self.unroll,
+        carry, seg_r, seg_m, stats = selfplay.rollout(self._env_of(phase), robot, mover, carry, k_roll, self.unroll,
                                                       train_mover=train_mover, scripted_slots=self.scripted_slots)
         robot, mover, metrics = self._learn(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
                                             train_mover)
@@ -270,9 +278,10 @@ class Trainer:
         """One iteration on the native backend: per seed, the Python-stepped rollout; then one
         jitted update of every seed at once, with the keys and the update of `_iterate_one`."""
         train_mover = self.phase == "adversarial"
-        if train_mover not in self._native:
-            self._native[train_mover] = selfplay.NativeRollout(self.env, train_mover, self.scripted_slots)
-        roll = self._native[train_mover]
+        if self.phase not in self._native:
+            self._native[self.phase] = selfplay.NativeRollout(self._env_of(self.phase), train_mover,
+                                                              self.scripted_slots)
+        roll = self._native[self.phase]
         movers = self._mover_of(self.phase)
         ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)
         k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
@@ -416,8 +425,9 @@ class Trainer:
 
 
 def check_config(tables_json: str) -> str:
-    """Validates the `env`, `robot` and `mover` tables of a training config; returns a JSON list
-    of problems `{table, key, message}` (key None when the table as a whole is wrong)."""
+    """Validates the `env`, `robot`, `mover` and `finetune.env` tables of a training config;
+    returns a JSON list of problems `{table, key, message}` (key None when the table as a whole is
+    wrong)."""
     tables: dict[str, Any] = json.loads(tables_json)
     checks = {"env": EnvConfig, "robot": LearnerConfig, "mover": LearnerConfig}
     out = []
@@ -435,4 +445,12 @@ def check_config(tables_json: str) -> str:
             msg = str(e)
             key = next((k for k in d if f".{k}" in msg or f"{k} " in msg), None)
             out.append({"table": table, "key": key, "message": msg})
+    ft = tables.get("finetune.env") or {}
+    if ft and not out:
+        try:
+            EnvConfig.from_dict(tables.get("env")).with_rewards(ft)
+        except (TypeError, ValueError) as e:
+            msg = str(e)
+            key = next((k for k in ft if msg.startswith(k) or f".{k}" in msg or f"{k} " in msg), None)
+            out.append({"table": "finetune.env", "key": key, "message": msg})
     return json.dumps(out)

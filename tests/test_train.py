@@ -37,6 +37,9 @@ def _run(args, **kw):
     # the schedule sets both agents' rates every iteration: one in an agent's table would do nothing
     ("[run]\nseed = 1\n[mover]\nlearning_rate = 1e-3\n", ["line 4", "mover.learning_rate", "mover_learning_rate"]),
     ("[schedule]\nmover_learning_rate = 2.0\n", ["line 2", "schedule.mover_learning_rate", "(0, 1)"]),
+    # finetuning may pay other rewards, never change the physics the selected robot learnt in
+    ("[run]\nseed = 1\n[finetune.env]\nsubsteps = 5\n", ["line 4", "finetune.env.substeps", "not a reward key"]),
+    ("[finetune.env]\ncollision_rule = \"no\"\n", ["line 2", "finetune.env.collision_rule", "open_pads"]),
 ])
 def test_config_errors_name_the_file_and_line(tmp_path, text, expect):
     cfg = tmp_path / "bad.toml"
@@ -231,7 +234,7 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     smoke run goes through training (its first 3 iterations a scripted warm-up), selection and
     finetuning to its policies, and `bench train --backend native` prints the figures of that path."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
-    text += "\n[finetune]\nkeep_better = true\n"
+    text += "\n[finetune]\nkeep_better = true\n\n[finetune.env]\np_time = -1.0\n"
     text = text.replace("finetune_env_steps = 128",
                         "finetune_env_steps = 128\nmover_learning_rate = 2e-3\nwarmup_env_steps = 96", 1)
     cfg = tmp_path / "smoke_native.toml"
@@ -245,6 +248,8 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     its = [m for m in lines if "event" not in m]
     assert [m["phase"] for m in its] == ["train"] * 8 + ["finetune"] * 4
     assert all(np.isfinite(m["robot_policy_loss"]).all() for m in its)
+    # [finetune.env]: the finetuning phase pays its own P_time (-1 a step against -0.005)
+    assert max(max(m["robot_reward"]) for m in its[8:]) < -0.8 < min(min(m["robot_reward"]) for m in its[:8])
     # the mover's own rate while it learns; the pool opponent of finetuning is frozen
     assert [m["lr_mover"] for m in its] == [0.0] * 3 + [2e-3] * 5 + [0.0] * 4
     assert {m["lr_robot"] for m in its} == {1e-3, 1e-4}

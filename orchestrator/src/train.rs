@@ -135,7 +135,7 @@ pub struct TrainArgs {
 /// Loads and validates a training config (all tables; file and line in every error).
 pub fn load_config(py: Python<'_>, path: &Path) -> Result<(TrainConfig, Sources)> {
     let (cfg, sources) = TrainConfig::load(path).map_err(anyhow::Error::msg)?;
-    let tables = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover});
+    let tables = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "finetune.env": cfg.finetune.env});
     if let Some(p) = PyTrainer::check_config(py, &tables.to_string())?.first() {
         bail!("{}", sources.describe(p));
     }
@@ -714,7 +714,8 @@ fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distr
     let f = &cfg.finetune;
     let mut c = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
         "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
-        "augment": [f.max_delay, f.max_hold, f.max_repeat], "scripted_share": cfg.run.scripted_share});
+        "augment": [f.max_delay, f.max_hold, f.max_repeat], "scripted_share": cfg.run.scripted_share,
+        "finetune_env": f.env});
     if let Some(d) = dist {
         c["distributed"] = json!({"coordinator": d.coordinator, "processes": d.processes, "process_id": d.process_id});
     }

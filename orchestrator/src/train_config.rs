@@ -194,11 +194,16 @@ pub struct FinetuneConfig {
     /// on session 21's test-pattern measurement finetuning helped every run (+0.02 to +0.08 SR
     /// at speed <= 0.5) even where it lowered the selection-pattern score.
     pub keep_better: bool,
+    /// `[finetune.env]`: reward keys of `[env]` (`jax_env.config.REWARD_KEYS`) that the
+    /// finetuning phase pays differently, e.g. SPEC's collision check after an `open_pads`
+    /// training phase; empty: the training phase's rewards. Checked by `check_config`.
+    #[serde(skip_serializing_if = "toml::Table::is_empty")]
+    pub env: toml::Table,
 }
 
 impl Default for FinetuneConfig {
     fn default() -> Self {
-        FinetuneConfig { max_delay: 3, max_hold: 3, max_repeat: 3, keep_better: false }
+        FinetuneConfig { max_delay: 3, max_hold: 3, max_repeat: 3, keep_better: false, env: toml::Table::new() }
     }
 }
 
