@@ -134,8 +134,8 @@ def curves_figure(runs: list[tuple[str, str]], out: str | os.PathLike, metric: s
         ax.plot(c["env_steps"] / 1e6, c["success"], "-o", ms=3, color=f"C{k}",
                 label=f"{label} ({c['wall_s'] / 60:.1f} min on {c['device']})")
         ft = [i for i, p in enumerate(c["phase"]) if p == "finetune"]
-        if ft:
-            ax.axvline(c["env_steps"][ft[0]] / 1e6, color=f"C{k}", ls=":", lw=0.8)
+        if ft:  # where finetuning starts: the training phase's last point (its end), if logged
+            ax.axvline(c["env_steps"][max(ft[0] - 1, 0)] / 1e6, color=f"C{k}", ls=":", lw=0.8)
     c0 = curves[0][1]
     ax.set_xlabel("environment steps per seed (millions)")
     ax.set_ylabel("success rate")
