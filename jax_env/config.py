@@ -19,7 +19,7 @@ TRAIN_PATTERNS = ("line", "sine", "circle")
 TEST_PATTERNS = ("arc", "oval", "random_waypoint", "random_action")
 
 # The [env] keys of the robot's reward (SPEC §1's terms and the choices between their forms): the
-# ones `[finetune] env` may set differently for the finetuning phase. The physics, the
+# ones `[finetune.env]` may set differently for the finetuning phase. The physics, the
 # observations and the action reading stay the training phase's, so the selected robot acts in
 # the same game and only what it is paid for changes.
 REWARD_KEYS = ("reward", "r_success", "p_out", "w_dis", "r_box", "r_box_mode", "r_box_region", "p_coll",
@@ -155,7 +155,7 @@ class EnvConfig:
         return EnvConfig.from_dict({**dataclasses.asdict(self), **d})
 
     def with_rewards(self, d: dict[str, Any] | None) -> "EnvConfig":
-        """This config with the reward keys of `d` (a `[finetune] env` table) changed; any other
+        """This config with the reward keys of `d` (a `[finetune.env]` table) changed; any other
         key is an error, as it would change the game the selected robot was trained in."""
         d = dict(d or {})
         other = sorted(set(d) - set(REWARD_KEYS))

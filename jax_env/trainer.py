@@ -183,7 +183,7 @@ class Trainer:
         # environments split across the local devices (devices.py); 0 = all of them
         self.mesh = devices.make_mesh(int(cfg.get("devices", 0)), self.batch) if self.backend == "mjx" else None
         self.env = Env(self.env_cfg, backend=self.backend, patterns=patterns)
-        # `[finetune] env`: the finetuning phase's rewards, if they differ (same physics)
+        # `[finetune.env]`: the finetuning phase's rewards, if they differ (same physics)
         ft_cfg = self.env_cfg.with_rewards(cfg.get("finetune_env"))
         self.env_finetune = self.env if ft_cfg is self.env_cfg else Env(ft_cfg, backend=self.backend,
                                                                          patterns=patterns)
@@ -240,7 +240,7 @@ class Trainer:
         self.carry = devices.shard(self.carry, self.mesh, B, axis=1)
 
     def _env_of(self, phase: str) -> Env:
-        """The environment whose rewards a phase pays (`[finetune] env` for finetuning)."""
+        """The environment whose rewards a phase pays (`[finetune.env]` for finetuning)."""
         return self.env_finetune if phase == "finetune" else self.env
 
     def _mover_of(self, phase: str) -> LearnerState | None:
