@@ -200,7 +200,7 @@ class Trainer:
         self._iterate = jax.jit(self._iterate_all, static_argnames=("phase",))
         self._evaluate = jax.jit(self._evaluate_all, static_argnames=("steps",))
         self._learn_all_j = jax.jit(self._learn_all, static_argnames=("train_mover",))
-        self._native: dict[str, selfplay.NativeRollout] = {}
+        self._native: dict[tuple[bool, bool], selfplay.NativeRollout] = {}
 
     # ------------------------------------------------------------------ what Rust asks once
     def info(self) -> str:
@@ -278,10 +278,11 @@ class Trainer:
         """One iteration on the native backend: per seed, the Python-stepped rollout; then one
         jitted update of every seed at once, with the keys and the update of `_iterate_one`."""
         train_mover = self.phase == "adversarial"
-        if self.phase not in self._native:
-            self._native[self.phase] = selfplay.NativeRollout(self._env_of(self.phase), train_mover,
-                                                              self.scripted_slots)
-        roll = self._native[self.phase]
+        env = self._env_of(self.phase)
+        key = (train_mover, env is self.env)  # scripted and finetune phases share one unless rewards differ
+        if key not in self._native:
+            self._native[key] = selfplay.NativeRollout(env, train_mover, self.scripted_slots)
+        roll = self._native[key]
         movers = self._mover_of(self.phase)
         ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)
         k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
