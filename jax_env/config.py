@@ -159,9 +159,8 @@ class EnvConfig:
         key is an error, as it would change the game the selected robot was trained in."""
         d = dict(d or {})
         other = sorted(set(d) - set(REWARD_KEYS))
-        if other:
-            raise ValueError(f"{', '.join(other)}: not a reward key; finetuning may change only "
-                             f"{', '.join(REWARD_KEYS)}")
+        if other:  # the first, as check_config reports one problem a key
+            raise ValueError(f"{other[0]} is not a reward key; finetuning may change only {', '.join(REWARD_KEYS)}")
         return EnvConfig.from_dict({**dataclasses.asdict(self), **d}) if d else self
 
     def validate(self) -> None:

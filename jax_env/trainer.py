@@ -443,15 +443,18 @@ def check_config(tables_json: str) -> str:
         try:
             cls.from_dict(d)
         except (TypeError, ValueError) as e:
-            msg = str(e)
-            key = next((k for k in d if f".{k}" in msg or f"{k} " in msg), None)
-            out.append({"table": table, "key": key, "message": msg})
+            out.append(_problem(table, d, e))
     ft = tables.get("finetune.env") or {}
     if ft and not out:
         try:
             EnvConfig.from_dict(tables.get("env")).with_rewards(ft)
         except (TypeError, ValueError) as e:
-            msg = str(e)
-            key = next((k for k in ft if msg.startswith(k) or f".{k}" in msg or f"{k} " in msg), None)
-            out.append({"table": "finetune.env", "key": key, "message": msg})
+            out.append(_problem("finetune.env", ft, e))
     return json.dumps(out)
+
+
+def _problem(table: str, d: dict[str, Any], e: Exception) -> dict[str, Any]:
+    """A config error as `check_config` reports it, with the key of `d` its message names."""
+    msg = str(e)
+    key = next((k for k in d if f".{k}" in msg or f"{k} " in msg), None)
+    return {"table": table, "key": key, "message": msg}
