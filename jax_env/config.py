@@ -159,7 +159,7 @@ class EnvConfig:
         key is an error, as it would change the game the selected robot was trained in."""
         d = dict(d or {})
         other = sorted(set(d) - set(REWARD_KEYS))
-        if other:  # the first, as check_config reports one problem a key
+        if other:  # the first: the orchestrator reports a config's first problem
             raise ValueError(f"{other[0]} is not a reward key; finetuning may change only {', '.join(REWARD_KEYS)}")
         return EnvConfig.from_dict({**dataclasses.asdict(self), **d}) if d else self
 
