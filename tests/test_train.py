@@ -171,6 +171,45 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     scored = [int(line.split("iteration ")[1].split()[0]) for line in r.stderr.splitlines() if line.startswith("selection: candidate")]
     assert scored == [c["iteration"] for c in st["candidates"][part["iteration"]:]]
     assert _state(run)["iteration"] == 0 and _state(run)["opponents"] == [None, None]
+    # a branch of the stopped run (`--branch`): a new folder that finetunes the same selected robots
+    # against the same pool, drawing opponents by recency and repeating their actions up to 5 steps.
+    # A key the training phase read is refused, naming the file and line, and nothing is written.
+    stopped_state = _state(run)
+    wrong = tmp_path / "wrong.toml"
+    wrong.write_text('extends = "smoke.toml"\n\n[env]\nmax_steps = 20\n')
+    bad = _run(["train", "--branch", str(run), "--config", str(wrong), "--out", str(tmp_path / "b0"), "--population", "2"],
+               env=env)
+    assert bad.returncode != 0 and "wrong.toml, line 4: env.max_steps: differs from" in bad.stderr, bad.stderr
+    assert not (tmp_path / "b0").exists()
+    variant = tmp_path / "branch.toml"
+    variant.write_text('extends = "smoke.toml"\n\n[pool]\nsampling = "recency"\n\n[finetune]\nmax_repeat = 5\n')
+    branch = tmp_path / "branch"
+    r = _run(["train", "--branch", str(run), "--config", str(variant), "--out", str(branch), "--population", "2",
+              "--json"], env=env)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["finished"] and _state(run) == stopped_state  # the source run untouched
+    b_state = _state(branch)
+    assert b_state["selected"] == made_up and b_state["phase"] == "done"
+    assert [m["id"] for m in b_state["pools"][0]["members"]] == [m["id"] for m in stopped_state["pools"][0]["members"]]
+    b_lines = [json.loads(line) for line in (branch / "metrics.jsonl").read_text().splitlines()]
+    mark = [i for i, m in enumerate(b_lines) if m.get("event") == "branch"]
+    assert len(mark) == 1 and b_lines[mark[0]]["changed"] == ["finetune.max_repeat", "pool.sampling"]
+    assert (b_lines[mark[0]]["phase"], b_lines[mark[0]]["iteration"]) == ("finetune", 0)
+    source_lines = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
+    assert b_lines[:mark[0]] == source_lines  # the training phase's metrics, as the source logged them
+    assert [m["iteration"] for m in b_lines[mark[0]:] if m.get("phase") == "finetune" and "event" not in m] == [1, 2, 3, 4]
+    assert "max_repeat = 5" in (branch / "config.toml").read_text()
+    # a finished run, or one part-way through its finetuning (which has read the keys a branch
+    # changes), is no run to branch from
+    mid = tmp_path / "mid"
+    mid.mkdir()
+    (mid / "config.toml").write_text((run / "config.toml").read_text())
+    (mid / "state.json").write_text(json.dumps(stopped_state | {"iteration": 2}))
+    for source, says in ((branch, "has finished"), (mid, "has finetuned 2 iterations already")):
+        bad = _run(["train", "--branch", str(source), "--config", str(variant), "--out", str(tmp_path / "b1"),
+                    "--population", "2"], env=env)
+        assert bad.returncode != 0 and says in bad.stderr, bad.stderr
+    assert not (tmp_path / "b1").exists()
     other = tmp_path / "other.toml"
     other.write_text(text.replace("finetune_env_steps = 128", "finetune_env_steps = 256"))
     bad = _run(["train", "--config", str(other), "--out", str(run), "--resume", "--population", "2"], env=env)

@@ -59,6 +59,12 @@ pub struct TrainCliArgs {
     /// Continue the run in --out from its last checkpoint.
     #[arg(long)]
     pub resume: bool,
+    /// Start the run in --out from this run's last checkpoint (its pools and candidates) with
+    /// --config, which may change only what the finetuning reads: [finetune], [monitor],
+    /// pool.sampling / half_life / opponent_every, schedule.finetune_*. For comparing finetunings
+    /// of one training phase: stop it with --stop-after selection, branch, then resume it.
+    #[arg(long, requires = "config", conflicts_with_all = ["resume", "coordinator"])]
+    pub branch: Option<std::path::PathBuf>,
     /// Train N independent seeds together (vmapped on one device), each with its own pool.
     #[arg(long, conflicts_with = "population")]
     pub seeds: Option<u32>,
@@ -870,6 +876,7 @@ fn train_cmd(py: Python<'_>, a: &TrainCliArgs) -> Result<i32> {
         config: a.config.clone(),
         out: a.out.clone(),
         resume: a.resume,
+        branch: a.branch.clone(),
         seeds: a.seeds,
         population: a.population,
         max_minutes: a.max_minutes,
@@ -947,6 +954,12 @@ mod tests {
         // --seeds (independent runs) and --population (one shared pool) exclude each other
         assert!(Cli::try_parse_from(["grasparl", "train", "--seeds", "2", "--population", "2"]).is_err());
         assert!(Cli::try_parse_from(["grasparl", "pool", "list", "runs/x"]).is_ok());
+        // a branch is a new run with its own config
+        assert!(Cli::try_parse_from(["grasparl", "train", "--branch", "runs/a", "--out", "runs/b"]).is_err());
+        assert!(
+            Cli::try_parse_from(["grasparl", "train", "--branch", "runs/a", "--config", "c.toml", "--resume"]).is_err()
+        );
+        assert!(Cli::try_parse_from(["grasparl", "train", "--branch", "runs/a", "--config", "c.toml"]).is_ok());
         let cli = Cli::try_parse_from(["grasparl", "bench", "train", "--batch", "1024,4096"]).unwrap();
         assert!(matches!(cli.command, Command::Bench { what: BenchCommand::Train(a) } if a.batch == vec![1024, 4096]));
     }

@@ -120,6 +120,9 @@ pub struct TrainArgs {
     pub config: Option<PathBuf>,
     pub out: PathBuf,
     pub resume: bool,
+    /// A new run in `out` that continues another run's last checkpoint with `config`, which may
+    /// differ from that run's in what its finetuning alone reads (`BRANCHABLE`).
+    pub branch: Option<PathBuf>,
     pub seeds: Option<u32>,
     pub population: Option<u32>,
     pub max_minutes: Option<f64>,
@@ -780,6 +783,65 @@ pub struct TrainSummary {
     pub rollbacks: u32,
 }
 
+/// `--branch FROM`: writes the new run folder `dir` as a copy of FROM's committed run (its last
+/// checkpoint, pools, candidates and metrics; not its policies or summary) with `cfg` as its
+/// config, after checking that `cfg` changes only keys FROM has not read yet. Returns the changed
+/// keys. FROM should be stopped (e.g. by `--stop-after selection`): a running FROM may replace its
+/// checkpoint while it is copied, which the copy detects.
+fn branch(from: &Path, dir: &Path, cfg: &TrainConfig, sources: &Sources) -> Result<Vec<String>> {
+    let st: RunState =
+        load_json(&from.join("state.json")).with_context(|| format!("{}: no run to branch from", from.display()))?;
+    if st.phase == Phase::Done {
+        bail!("{} has finished; branch from a run stopped before its end (--stop-after selection)", from.display());
+    }
+    if dir.join("state.json").exists() {
+        bail!("{} already holds a run; choose another --out for the branch", dir.display());
+    }
+    let (old, _) = TrainConfig::load(&from.join("config.toml")).map_err(anyhow::Error::msg)?;
+    let changed = old.changed_keys(cfg);
+    if let Some(p) = TrainConfig::branch_problems(&changed, from).first() {
+        bail!("{}", sources.describe(p));
+    }
+    // a finetuning under way has read its keys already
+    if st.phase == Phase::Finetune && st.iteration > 0 && !changed.is_empty() {
+        bail!(
+            "{} has finetuned {} iterations already; branch from a run stopped at the finetuning's start \
+             (--stop-after selection)",
+            from.display(),
+            st.iteration
+        );
+    }
+    copy_tree(from, dir, &["config.toml", "state.json", "summary.json", "policies"])?;
+    if !dir.join("checkpoints").join(&st.checkpoint).is_dir() {
+        bail!(
+            "{}'s checkpoint {} changed while it was copied; stop that run and branch again",
+            from.display(),
+            st.checkpoint
+        );
+    }
+    write_atomic(&dir.join("config.toml"), toml::to_string(cfg).context("serialising the config")?.as_bytes())?;
+    save_json(&dir.join("state.json"), &st)?; // the state read first, whose files were copied after it
+    Ok(changed)
+}
+
+/// Copies the files under `from` into `to`, leaving out the top-level entries named in `skip`.
+fn copy_tree(from: &Path, to: &Path, skip: &[&str]) -> Result<()> {
+    std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+    for e in std::fs::read_dir(from).with_context(|| format!("reading {}", from.display()))? {
+        let e = e?;
+        if skip.iter().any(|s| e.file_name() == *s) {
+            continue;
+        }
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if e.file_type()?.is_dir() {
+            copy_tree(&src, &dst, &[])?;
+        } else {
+            std::fs::copy(&src, &dst).with_context(|| format!("copying {}", src.display()))?;
+        }
+    }
+    Ok(())
+}
+
 pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
     let dist = Distributed::from_flags(a.coordinator.as_deref(), a.processes, a.process_id)?;
     let dir = match &dist {
@@ -798,7 +860,17 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
             cfg.run.population = false;
         }
     };
-    let (cfg, sources) = if a.resume {
+    if a.branch.is_some() && (a.resume || dist.is_some()) {
+        bail!("--branch starts a new run folder from another: without --resume, on one host");
+    }
+    let mut branched = None;
+    let (cfg, sources) = if let Some(from) = &a.branch {
+        let c = a.config.as_ref().context("--branch needs the branch's --config")?;
+        let (mut cfg, sources) = load_config(py, c)?;
+        fold(&mut cfg);
+        branched = Some(branch(from, &dir, &cfg, &sources)?);
+        (cfg, sources)
+    } else if a.resume {
         if !dir.join("state.json").exists() {
             bail!("{}: nothing to resume (no state.json)", dir.display());
         }
@@ -828,13 +900,14 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
     }
     // the effective config (with --seeds/--population folded in) is what a resume reads
     let effective = toml::to_string(&cfg).context("serialising the config")?;
-    if !a.resume {
+    let resume = a.resume || branched.is_some();
+    if !resume {
         write_atomic(&saved, effective.as_bytes())?;
     }
     let seeds = cfg.run.seeds as usize;
     let t = PyTrainer::new(py, &trainer_config(&cfg, cfg.run.batch, cfg.run.seeds, dist.as_ref()))?;
     let n_pools = if cfg.run.population { 1 } else { seeds };
-    let st = if a.resume {
+    let st = if resume {
         let st: RunState = load_json(&dir.join("state.json"))?;
         if st.version != STATE_VERSION {
             bail!("{}: state version {} (this build reads {STATE_VERSION})", dir.display(), st.version);
@@ -873,9 +946,14 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         quiet,
         selection_ids: (0..SELECTION_OBJECTS).collect(),
     };
-    if a.resume {
+    if resume {
         run.restore()?;
         run.truncate_metrics()?;
+        if let (Some(from), Some(changed)) = (&a.branch, &branched) {
+            let st = &run.st;
+            run.append_metrics(&json!({"event": "branch", "from": from.display().to_string(), "changed": changed,
+                "phase": st.phase, "iteration": st.iteration, "env_steps": st.env_steps}))?;
+        }
         run.log(
             None,
             &format!(

@@ -487,6 +487,74 @@ impl TrainConfig {
     }
 }
 
+/// What a branch (`grasparl train --branch RUN`) may set otherwise than RUN: keys that only the
+/// finetuning (or the logged-only monitor) reads, so that the phases RUN has already run stay
+/// the ones its checkpoint holds. A table name covers all of its keys.
+pub const BRANCHABLE: [&str; 7] = [
+    "finetune",
+    "monitor",
+    "pool.sampling",
+    "pool.half_life",
+    "pool.opponent_every",
+    "schedule.finetune_env_steps",
+    "schedule.finetune_learning_rate",
+];
+
+impl TrainConfig {
+    /// The dotted keys (`pool.sampling`, `finetune.env.collision_rule`) whose values differ from
+    /// `other`'s, defaults included, in key order.
+    pub fn changed_keys(&self, other: &TrainConfig) -> Vec<String> {
+        fn diff(prefix: &str, a: Option<&toml::Value>, b: Option<&toml::Value>, out: &mut Vec<String>) {
+            // a table that one side lacks compares key by key with an empty one
+            fn table<'a>(v: Option<&'a toml::Value>, empty: &'a toml::Table) -> Option<&'a toml::Table> {
+                match v {
+                    Some(toml::Value::Table(t)) => Some(t),
+                    None => Some(empty),
+                    _ => None,
+                }
+            }
+            let empty = toml::Table::new();
+            match (table(a, &empty), table(b, &empty)) {
+                (Some(x), Some(y)) if a.is_some() || b.is_some() => {
+                    let keys: std::collections::BTreeSet<&String> = x.keys().chain(y.keys()).collect();
+                    for k in keys {
+                        let name = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                        diff(&name, x.get(k), y.get(k), out);
+                    }
+                }
+                _ if a != b => out.push(prefix.to_string()),
+                _ => {}
+            }
+        }
+        let (a, b) = (toml::Value::try_from(self).ok(), toml::Value::try_from(other).ok());
+        let mut out = Vec::new();
+        diff("", a.as_ref(), b.as_ref(), &mut out);
+        out
+    }
+
+    /// A branch's problems: every changed key outside [`BRANCHABLE`], as the table and key a
+    /// [`Sources::describe`] finds in the branch's config file.
+    pub fn branch_problems(changed: &[String], from: &Path) -> Vec<Problem> {
+        let allowed = |k: &str| BRANCHABLE.iter().any(|b| k == *b || k.starts_with(&format!("{b}.")));
+        changed
+            .iter()
+            .filter(|k| !allowed(k))
+            .map(|k| {
+                let (table, key) = k.rsplit_once('.').unwrap_or((k.as_str(), ""));
+                Problem {
+                    table: table.into(),
+                    key: (!key.is_empty()).then(|| key.to_string()),
+                    message: format!(
+                        "differs from {}'s config; a branch may change only what the finetuning alone reads ({})",
+                        from.display(),
+                        BRANCHABLE.join(", ")
+                    ),
+                }
+            })
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -501,6 +569,27 @@ mod tests {
             let text = std::fs::read_to_string(&path).unwrap();
             TrainConfig::parse(&path, &text).unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    #[test]
+    fn branches_change_only_what_the_finetuning_reads() {
+        let p = Path::new("b.toml");
+        let base = TrainConfig::parse(p, "[pool]\nsampling = \"uniform\"\n").unwrap();
+        let text = "[pool]\nsampling = \"win_rate\"\n\n[finetune]\nmax_repeat = 9\n\n[finetune.env]\np_time = -0.01\n";
+        let ok = TrainConfig::parse(p, text).unwrap();
+        let changed = base.changed_keys(&ok);
+        assert_eq!(changed, ["finetune.env.p_time", "finetune.max_repeat", "pool.sampling"]);
+        assert!(TrainConfig::branch_problems(&changed, Path::new("runs/a")).is_empty());
+        assert!(base.changed_keys(&base).is_empty());
+        // the training phase's keys, the env's and the pool's size are not a branch's to change
+        let text = "[pool]\ncapacity = 8\n\n[env]\nsubsteps = 5\n\n[schedule]\ntrain_env_steps = 7\n";
+        let (bad, sources) = (TrainConfig::parse(p, text).unwrap(), Sources::from_text(p, text.into()).unwrap());
+        let problems = TrainConfig::branch_problems(&base.changed_keys(&bad), Path::new("runs/a"));
+        let keys: Vec<String> =
+            problems.iter().map(|q| format!("{}.{}", q.table, q.key.clone().unwrap_or_default())).collect();
+        assert_eq!(keys, ["env.substeps", "pool.capacity", "schedule.train_env_steps"]);
+        let msg = sources.describe(&problems[0]);
+        assert!(msg.contains("b.toml, line 5: env.substeps: differs from runs/a's config"), "{msg}");
     }
 
     #[test]
