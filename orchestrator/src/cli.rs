@@ -61,7 +61,7 @@ pub struct TrainCliArgs {
     pub resume: bool,
     /// Start the run in --out from this run's last checkpoint (its pools and candidates) with
     /// --config, which may change only what the finetuning reads: [finetune], [monitor],
-    /// pool.sampling / half_life / opponent_every, schedule.finetune_*. For comparing finetunings
+    /// pool.sampling / half_life / win_rate_power / opponent_every, schedule.finetune_*. For comparing finetunings
     /// of one training phase: stop it with --stop-after selection, branch, then resume it.
     #[arg(long, requires = "config", conflicts_with_all = ["resume", "coordinator"])]
     pub branch: Option<std::path::PathBuf>,

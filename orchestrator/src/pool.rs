@@ -3,8 +3,8 @@
 //!
 //! Bounded: when full, a new member evicts the oldest (`oldest`) or the one the robot beats most
 //! easily (`weakest`, lowest win rate). Sampling is `uniform`, `recency` (weight halves every
-//! `half_life` members back) or `win_rate` (weight grows with the member's win rate against the
-//! current robot). Each member keeps its metadata (env step, seed, iteration, win rate, games);
+//! `half_life` members back) or `win_rate` (weight (win rate + 0.05) ^ `win_rate_power`, the
+//! member's win rate against the robots finetuned so far). Each member keeps its metadata (env step, seed, iteration, win rate, games);
 //! the pool's index is a JSON file next to the members' safetensors files.
 
 use std::path::{Path, PathBuf};
@@ -100,26 +100,30 @@ impl Pool {
         (m, evicted)
     }
 
-    /// Sampling weights of the members, in order (they sum to 1).
-    pub fn weights(&self, sampling: Sampling, half_life: f64) -> Vec<f64> {
+    /// Sampling weights of the members, in order (they sum to 1). The 0.05 keeps a mover that has
+    /// not won yet in play; a power above 1 sharpens the weights where every mover wins rarely
+    /// (prioritised fictitious self-play's "hard" weighting).
+    pub fn weights(&self, sampling: Sampling, half_life: f64, win_rate_power: f64) -> Vec<f64> {
         let n = self.members.len();
         let w: Vec<f64> = match sampling {
             Sampling::Uniform => vec![1.0; n],
             Sampling::Recency => (0..n).map(|i| 0.5f64.powf((n - 1 - i) as f64 / half_life.max(1e-9))).collect(),
-            Sampling::WinRate => self.members.iter().map(|m| m.win_rate.clamp(0.0, 1.0) + 0.05).collect(),
+            Sampling::WinRate => {
+                self.members.iter().map(|m| (m.win_rate.clamp(0.0, 1.0) + 0.05).powf(win_rate_power)).collect()
+            }
         };
         let s: f64 = w.iter().sum();
         w.into_iter().map(|x| x / s).collect()
     }
 
     /// Index of a member drawn with `weights`, or None for an empty pool.
-    pub fn sample(&self, sampling: Sampling, half_life: f64, seed: u64) -> Option<usize> {
+    pub fn sample(&self, sampling: Sampling, half_life: f64, win_rate_power: f64, seed: u64) -> Option<usize> {
         if self.members.is_empty() {
             return None;
         }
         let u = unit(seed);
         let mut acc = 0.0;
-        let w = self.weights(sampling, half_life);
+        let w = self.weights(sampling, half_life, win_rate_power);
         for (i, x) in w.iter().enumerate() {
             acc += x;
             if u < acc {
@@ -179,21 +183,25 @@ mod tests {
         for i in 0..4 {
             p.add(i, i, 0, [0.0, 0.2, 0.9, 0.45][i as usize]);
         }
-        let u = p.weights(Sampling::Uniform, 2.0);
+        let u = p.weights(Sampling::Uniform, 2.0, 1.0);
         assert!(u.iter().all(|w| (w - 0.25).abs() < 1e-12));
-        let r = p.weights(Sampling::Recency, 1.0);
+        let r = p.weights(Sampling::Recency, 1.0, 1.0);
         assert!((r[3] / r[2] - 2.0).abs() < 1e-9 && (r[2] / r[1] - 2.0).abs() < 1e-9);
-        let w = p.weights(Sampling::WinRate, 1.0);
+        let w = p.weights(Sampling::WinRate, 1.0, 1.0);
         assert!(w[2] > w[3] && w[3] > w[1] && w[1] > w[0] && w[0] > 0.0);
+        assert!((w[1] / w[0] - 0.25 / 0.05).abs() < 1e-9);
+        // a power sharpens the same order: (0.25 / 0.05)^3
+        let h = p.weights(Sampling::WinRate, 1.0, 3.0);
+        assert!((h[1] / h[0] - 125.0).abs() < 1e-6 && h[2] > w[2]);
         // empirical frequencies follow the weights
         let mut counts = [0usize; 4];
         for s in 0..20000 {
-            counts[p.sample(Sampling::WinRate, 1.0, s).unwrap()] += 1;
+            counts[p.sample(Sampling::WinRate, 1.0, 1.0, s).unwrap()] += 1;
         }
         for i in 0..4 {
             assert!((counts[i] as f64 / 20000.0 - w[i]).abs() < 0.02, "{counts:?} vs {w:?}");
         }
-        assert_eq!(Pool::new(2, Eviction::Oldest).sample(Sampling::Uniform, 1.0, 0), None);
+        assert_eq!(Pool::new(2, Eviction::Oldest).sample(Sampling::Uniform, 1.0, 1.0, 0), None);
     }
 
     #[test]

@@ -486,7 +486,9 @@ impl<'py> Run<'py> {
         for i in 0..self.seeds {
             let pool = &self.st.pools[self.pool_of(i)];
             let draw = splitmix(self.cfg.run.seed ^ (it << 8) ^ i as u64 ^ ((self.st.rollbacks as u64) << 48));
-            let idx = pool.sample(p.sampling, p.half_life, draw).context("finetuning needs a non-empty pool")?;
+            let idx = pool
+                .sample(p.sampling, p.half_life, p.win_rate_power, draw)
+                .context("finetuning needs a non-empty pool")?;
             self.st.opponents[i] = Some(pool.members[idx].id);
         }
         self.load_opponents()

@@ -141,6 +141,9 @@ pub struct PoolConfig {
     pub sampling: Sampling,
     /// For `recency` sampling: the weight halves every this many members back.
     pub half_life: f64,
+    /// For `win_rate` sampling: a member weighs (win rate + 0.05) to this power. 1 weighs movers
+    /// that win 2 % and 12 % of their games 1 : 2.4; 4 weighs them 1 : 35.
+    pub win_rate_power: f64,
     /// Finetuning draws a new opponent every this many iterations.
     pub opponent_every: u64,
 }
@@ -153,6 +156,7 @@ impl Default for PoolConfig {
             eviction: Eviction::Oldest,
             sampling: Sampling::Uniform,
             half_life: 8.0,
+            win_rate_power: 1.0,
             opponent_every: 5,
         }
     }
@@ -458,6 +462,7 @@ impl TrainConfig {
         bad("pool", "snapshot_every", p.snapshot_every >= 1, "must be positive");
         bad("pool", "opponent_every", p.opponent_every >= 1, "must be positive");
         bad("pool", "half_life", p.half_life > 0.0, "must be positive");
+        bad("pool", "win_rate_power", p.win_rate_power > 0.0 && p.win_rate_power <= 16.0, "must be in (0, 16]");
         bad("selection", "candidate_every", sel.candidate_every >= 1, "must be positive");
         bad("selection", "episodes", sel.episodes >= 1, "must be positive");
         bad("selection", "patterns", !sel.patterns.is_empty(), "must name at least one pattern");
@@ -490,11 +495,12 @@ impl TrainConfig {
 /// What a branch (`grasparl train --branch RUN`) may set otherwise than RUN: keys that only the
 /// finetuning (or the logged-only monitor) reads, so that the phases RUN has already run stay
 /// the ones its checkpoint holds. A table name covers all of its keys.
-pub const BRANCHABLE: [&str; 7] = [
+pub const BRANCHABLE: [&str; 8] = [
     "finetune",
     "monitor",
     "pool.sampling",
     "pool.half_life",
+    "pool.win_rate_power",
     "pool.opponent_every",
     "schedule.finetune_env_steps",
     "schedule.finetune_learning_rate",
@@ -575,10 +581,10 @@ mod tests {
     fn branches_change_only_what_the_finetuning_reads() {
         let p = Path::new("b.toml");
         let base = TrainConfig::parse(p, "[pool]\nsampling = \"uniform\"\n").unwrap();
-        let text = "[pool]\nsampling = \"win_rate\"\n\n[finetune]\nmax_repeat = 9\n\n[finetune.env]\np_time = -0.01\n";
+        let text = "[pool]\nsampling = \"win_rate\"\nwin_rate_power = 4.0\n\n[finetune]\nmax_repeat = 9\n\n[finetune.env]\np_time = -0.01\n";
         let ok = TrainConfig::parse(p, text).unwrap();
         let changed = base.changed_keys(&ok);
-        assert_eq!(changed, ["finetune.env.p_time", "finetune.max_repeat", "pool.sampling"]);
+        assert_eq!(changed, ["finetune.env.p_time", "finetune.max_repeat", "pool.sampling", "pool.win_rate_power"]);
         assert!(TrainConfig::branch_problems(&changed, Path::new("runs/a")).is_empty());
         assert!(base.changed_keys(&base).is_empty());
         // the training phase's keys, the env's and the pool's size are not a branch's to change
@@ -615,6 +621,8 @@ mod tests {
         assert!(err.contains("schedule.warmup_env_steps") && err.contains("line 3"), "{err}");
         let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\n[schedule]\nwarmup_env_steps = 5\n").unwrap_err();
         assert!(err.contains("adversarial") && err.contains("line 4"), "{err}");
+        let err = TrainConfig::parse(p, "[pool]\nsampling = \"win_rate\"\nwin_rate_power = 0.0\n").unwrap_err();
+        assert!(err.contains("pool.win_rate_power") && err.contains("line 3"), "{err}");
     }
 
     #[test]

@@ -1,9 +1,9 @@
-"""The tables of this folder's README: session 43's three CPU GraspARL robot sets (one training
-phase, selection and shared pool; three finetunings against that pool: uniform draws, win-rate
-draws, actions repeated up to 10 steps; eval/) beside session 42's finetuning of the same training
-phase with a pool per seed (../cpu_s42/eval) and session 41's CPU vanilla RL (../cpu_s41/eval),
-all on session 15's protocol and episodes; then per object and seed. Run from the repository
-root: python3 docs/results/cpu_s43/tables.py"""
+"""The tables of this folder's README: session 43's four CPU GraspARL robot sets (one training
+phase, selection and shared pool; four finetunings against that pool: uniform draws, win-rate
+draws, win-rate draws to the power 4 (eval_p4/), actions repeated up to 10 steps; eval/) beside
+session 42's finetuning of the same training phase with a pool per seed (../cpu_s42/eval) and
+session 41's CPU vanilla RL (../cpu_s41/eval), all on session 15's protocol and episodes; then per
+object and seed. Run from the repository root: python3 docs/results/cpu_s43/tables.py"""
 
 import importlib.util
 
@@ -16,6 +16,8 @@ SOURCES = (("docs/results/cpu_s43/eval", "grasparl_parts_pop",
             "GraspARL `open_pads`, R_b on parts, population finetuning (one shared pool), uniform draws, CPU, 2.7 M + 0.3 M"),
            ("docs/results/cpu_s43/eval", "grasparl_parts_pop_wr",
             "the same, opponents drawn by win rate (a branch), CPU, 2.7 M + 0.3 M"),
+           ("docs/results/cpu_s43/eval_p4", "grasparl_parts_pop_wr4",
+            "the same, opponents drawn by win rate, weights to the power 4 (a branch), CPU, 2.7 M + 0.3 M"),
            ("docs/results/cpu_s43/eval", "grasparl_parts_pop_rep10",
             "the same, uniform draws, mover actions repeated 1-10 steps (a branch), CPU, 2.7 M + 0.3 M"),
            ("docs/results/cpu_s42/eval", "grasparl_parts_ft_pads",
