@@ -3,9 +3,11 @@
 //!
 //! Bounded: when full, a new member evicts the oldest (`oldest`) or the one the robot beats most
 //! easily (`weakest`, lowest win rate). Sampling is `uniform`, `recency` (weight halves every
-//! `half_life` members back) or `win_rate` (weight (win rate + 0.05) ^ `win_rate_power`, the
-//! member's win rate against the robots finetuned so far). Each member keeps its metadata (env step, seed, iteration, win rate, games);
-//! the pool's index is a JSON file next to the members' safetensors files.
+//! `half_life` members back) or `win_rate` (weight (win rate + 0.05) ^ `win_rate_power`; a
+//! member's win rate is the one it entered with, against the training phase's robot of the time,
+//! until the finetuning plays it, then its record there). Each member keeps its metadata (env
+//! step, seed, iteration, win rate, games); the pool's index is a JSON file next to the members'
+//! safetensors files.
 
 use std::path::{Path, PathBuf};
 
