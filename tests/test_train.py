@@ -181,6 +181,10 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
                env=env)
     assert bad.returncode != 0 and "wrong.toml, line 4: env.max_steps: differs from" in bad.stderr, bad.stderr
     assert not (tmp_path / "b0").exists()
+    # --resume with that config is refused too, naming the key and its line; the run is untouched
+    bad = _run(["train", "--out", str(run), "--resume", "--config", str(wrong), "--population", "2"], env=env)
+    assert bad.returncode != 0 and "wrong.toml, line 4: env.max_steps: differs from" in bad.stderr, bad.stderr
+    assert _state(run) == stopped_state
     variant = tmp_path / "branch.toml"
     variant.write_text('extends = "smoke.toml"\n\n[pool]\nsampling = "recency"\n\n[finetune]\nmax_repeat = 5\n')
     branch = tmp_path / "branch"

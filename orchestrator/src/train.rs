@@ -27,7 +27,7 @@ use serde_json::{json, Value};
 
 use crate::checkpoint::{load_json, load_map, save_json, save_map, write_atomic, TensorMap};
 use crate::pool::{splitmix, Pool};
-use crate::train_config::{Mode, Sources, TrainConfig};
+use crate::train_config::{Mode, Problem, Sources, TrainConfig};
 use crate::trainer::{PyTrainer, Slots};
 
 const STATE_VERSION: u32 = 1;
@@ -880,10 +880,15 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
         // the same config file (and flags) as the run's start may be repeated: compared as configs,
         // since the run folder keeps the effective config without the file's comments and layout
         if let Some(c) = &a.config {
-            let (mut new, _) = load_config(py, c)?;
+            let (mut new, new_sources) = load_config(py, c)?;
             fold(&mut new);
             if toml::to_string(&new)? != toml::to_string(&old)? {
-                bail!("--resume with a config that differs from {}; omit --config to continue", saved.display());
+                // name the first differing key, where the given file sets it
+                let what = match new.changed_keys(&old).first() {
+                    Some(k) => new_sources.describe(&Problem::at(k, format!("differs from {}", saved.display()))),
+                    None => format!("{} differs from {}", c.display(), saved.display()),
+                };
+                bail!("--resume with a config that differs from the run's: {what}; omit --config to continue");
             }
         }
         (old, sources)

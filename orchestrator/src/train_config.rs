@@ -297,6 +297,14 @@ pub struct Problem {
     pub message: String,
 }
 
+impl Problem {
+    /// A problem with a dotted key (`env.max_steps`; a bare `finetune` names its table).
+    pub fn at(dotted: &str, message: String) -> Self {
+        let (table, key) = dotted.rsplit_once('.').unwrap_or((dotted, ""));
+        Problem { table: table.into(), key: (!key.is_empty()).then(|| key.to_string()), message }
+    }
+}
+
 pub fn describe(path: &Path, text: &str, p: &Problem) -> String {
     let at = line_of(text, &p.table, p.key.as_deref()).map(|l| format!(", line {l}")).unwrap_or_default();
     let key = p.key.as_ref().map(|k| format!("{}.{k}", p.table)).unwrap_or_else(|| format!("[{}]", p.table));
@@ -546,16 +554,14 @@ impl TrainConfig {
             .iter()
             .filter(|k| !allowed(k))
             .map(|k| {
-                let (table, key) = k.rsplit_once('.').unwrap_or((k.as_str(), ""));
-                Problem {
-                    table: table.into(),
-                    key: (!key.is_empty()).then(|| key.to_string()),
-                    message: format!(
+                Problem::at(
+                    k,
+                    format!(
                         "differs from {}'s config; a branch may change only what the finetuning alone reads ({})",
                         from.display(),
                         BRANCHABLE.join(", ")
                     ),
-                }
+                )
             })
             .collect()
     }
