@@ -31,7 +31,10 @@ train() {  # name
   local name=$1 res=""
   grep -qs '"finished": *true' $R/$name/summary.json && { echo "$name done"; return 0; }
   [ -f $R/$name/state.json ] && res="--resume" || res="--config $D/$name.toml"
-  local m=$(python3 -c "print(max(0.5, ($(left) - 60) / 60))")
+  # --max-minutes counts from after the backend's start-up, and the iteration, monitor or
+  # selection candidate under way at the deadline ends before the checkpoint: 120 s of margin
+  # before the timeout (60 until session 44, when two of session 43's three calls hit it, rc 124)
+  local m=$(python3 -c "print(max(0.5, ($(left) - 120) / 60))")
   local s=$(date +%s)
   XLA_PYTHON_CLIENT_MEM_FRACTION=$MF timeout $(( $(left) - 15 )) $G train $res --out $R/$name \
     --max-minutes $m --quiet >> $R/$name.log 2>&1
