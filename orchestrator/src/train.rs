@@ -66,6 +66,13 @@ pub struct Kept {
     pub finetuned: bool,
 }
 
+/// The seed of finetuning iteration `it`'s opponent draw for robot `i`: a rolled-back run draws
+/// anew, and `pool.draw_seed` (0: none) another sequence.
+fn draw_hash(run_seed: u64, it: u64, i: usize, rollbacks: u64, draw_seed: u64) -> u64 {
+    let salt = if draw_seed == 0 { 0 } else { splitmix(draw_seed) };
+    splitmix(run_seed ^ (it << 8) ^ i as u64 ^ (rollbacks << 48) ^ salt)
+}
+
 /// Everything a resumed run needs besides the tensors (serde, `state.json`).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 pub struct RunState {
@@ -485,7 +492,7 @@ impl<'py> Run<'py> {
         let p = &self.cfg.pool;
         for i in 0..self.seeds {
             let pool = &self.st.pools[self.pool_of(i)];
-            let draw = splitmix(self.cfg.run.seed ^ (it << 8) ^ i as u64 ^ ((self.st.rollbacks as u64) << 48));
+            let draw = draw_hash(self.cfg.run.seed, it, i, self.st.rollbacks as u64, p.draw_seed);
             let idx = pool
                 .sample(p.sampling, p.half_life, p.win_rate_power, draw)
                 .context("finetuning needs a non-empty pool")?;
@@ -1123,6 +1130,28 @@ pub fn bench_train(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn draw_seed_zero_keeps_the_old_draws_and_others_draw_anew() {
+        // the formula of runs before pool.draw_seed, so their branches and resumes draw the same
+        let old = |it: u64, i: usize| splitmix(7 ^ (it << 8) ^ i as u64);
+        let pool = {
+            let mut p = crate::pool::Pool::new(40, crate::pool::Eviction::Oldest);
+            (0..40).for_each(|k| drop(p.add(k, k, 0, 0.5)));
+            p
+        };
+        let seq = |ds: u64| -> Vec<usize> {
+            (0..60)
+                .map(|k| pool.sample(crate::pool::Sampling::Uniform, 8.0, 1.0, draw_hash(7, k * 5, 1, 0, ds)).unwrap())
+                .collect()
+        };
+        assert!((0..60).all(|k| draw_hash(7, k * 5, 1, 0, 0) == old(k * 5, 1)));
+        let (a, b, c) = (seq(0), seq(1), seq(2));
+        let same = |x: &[usize], y: &[usize]| x.iter().zip(y).filter(|(p, q)| p == q).count();
+        // 60 uniform draws of 40 members: about 1.5 agree by chance
+        assert!(same(&a, &b) < 10 && same(&b, &c) < 10 && same(&a, &c) < 10, "{a:?} {b:?} {c:?}");
+        assert_eq!(seq(1), b, "a draw seed draws the same sequence every time");
+    }
 
     #[test]
     fn a_resumed_run_keeps_the_physics_it_started_on() {

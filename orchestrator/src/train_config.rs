@@ -146,6 +146,10 @@ pub struct PoolConfig {
     pub win_rate_power: f64,
     /// Finetuning draws a new opponent every this many iterations.
     pub opponent_every: u64,
+    /// Mixed into every finetuning draw (0 keeps the draws of runs before it): another value
+    /// draws another sequence of opponents, the episodes' own randomness unchanged, so branches
+    /// that differ in it alone measure how much the draws move a finetuning.
+    pub draw_seed: u64,
 }
 
 impl Default for PoolConfig {
@@ -158,6 +162,7 @@ impl Default for PoolConfig {
             half_life: 8.0,
             win_rate_power: 1.0,
             opponent_every: 5,
+            draw_seed: 0,
         }
     }
 }
@@ -503,13 +508,14 @@ impl TrainConfig {
 /// What a branch (`grasparl train --branch RUN`) may set otherwise than RUN: keys that only the
 /// finetuning (or the logged-only monitor) reads, so that the phases RUN has already run stay
 /// the ones its checkpoint holds. A table name covers all of its keys.
-pub const BRANCHABLE: [&str; 8] = [
+pub const BRANCHABLE: [&str; 9] = [
     "finetune",
     "monitor",
     "pool.sampling",
     "pool.half_life",
     "pool.win_rate_power",
     "pool.opponent_every",
+    "pool.draw_seed",
     "schedule.finetune_env_steps",
     "schedule.finetune_learning_rate",
 ];
@@ -587,10 +593,13 @@ mod tests {
     fn branches_change_only_what_the_finetuning_reads() {
         let p = Path::new("b.toml");
         let base = TrainConfig::parse(p, "[pool]\nsampling = \"uniform\"\n").unwrap();
-        let text = "[pool]\nsampling = \"win_rate\"\nwin_rate_power = 4.0\n\n[finetune]\nmax_repeat = 9\n\n[finetune.env]\np_time = -0.01\n";
+        let text = "[pool]\nsampling = \"win_rate\"\nwin_rate_power = 4.0\ndraw_seed = 2\n\n[finetune]\nmax_repeat = 9\n\n[finetune.env]\np_time = -0.01\n";
         let ok = TrainConfig::parse(p, text).unwrap();
         let changed = base.changed_keys(&ok);
-        assert_eq!(changed, ["finetune.env.p_time", "finetune.max_repeat", "pool.sampling", "pool.win_rate_power"]);
+        assert_eq!(
+            changed,
+            ["finetune.env.p_time", "finetune.max_repeat", "pool.draw_seed", "pool.sampling", "pool.win_rate_power"]
+        );
         assert!(TrainConfig::branch_problems(&changed, Path::new("runs/a")).is_empty());
         assert!(base.changed_keys(&base).is_empty());
         // the training phase's keys, the env's and the pool's size are not a branch's to change
