@@ -11,7 +11,7 @@ export PIP_DISABLE_PIP_VERSION_CHECK := 1
 # workers keep both cores of a CI machine busy
 PYTEST_WORKERS ?= 2
 
-.PHONY: demo test ext cargo-test pytest lint bench-env figures wheel clean
+.PHONY: demo test ext cargo-test pytest lint bench-env figures wheel device-wheels clean
 
 $(PY):
 	python3 -m venv $(VENV)
@@ -54,5 +54,15 @@ figures: ext
 wheel: $(STAMP)
 	$(VENV)/bin/maturin build --release --out wheels
 
+# .whl for a device call (docs/results/device_setup.sh installs it there): this tree's wheel and
+# the cp312 wheels the GPU machine lacks, pinned as in requirements.txt. Rebuild after any change:
+# the device runs this wheel's code on the tree's configs.
+DEVICE_WHEELS := mujoco==3.17.0 mujoco-mjx==3.17.0 brax==0.14.2 trimesh==5.2.5 glfw==2.11.1 websockets==17.4
+device-wheels: wheel
+	rm -rf .whl && mkdir -p .whl && cp wheels/grasparl_mjx-*.whl .whl/
+	$(PY) -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 --implementation cp \
+	  --platform manylinux_2_28_x86_64 --platform manylinux_2_27_x86_64 --platform manylinux_2_17_x86_64 \
+	  --platform manylinux2014_x86_64 --platform manylinux1_x86_64 -d .whl $(DEVICE_WHEELS)
+
 clean:
-	rm -rf $(VENV) target wheels
+	rm -rf $(VENV) target wheels .whl
