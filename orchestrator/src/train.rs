@@ -1137,7 +1137,9 @@ mod tests {
         let old = |it: u64, i: usize| splitmix(7 ^ (it << 8) ^ i as u64);
         let pool = {
             let mut p = crate::pool::Pool::new(40, crate::pool::Eviction::Oldest);
-            (0..40).for_each(|k| drop(p.add(k, k, 0, 0.5)));
+            for k in 0..40 {
+                p.add(k, k, 0, 0.5);
+            }
             p
         };
         let seq = |ds: u64| -> Vec<usize> {
