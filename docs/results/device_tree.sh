@@ -5,7 +5,8 @@
 #   bash docs/results/device_tree.sh slim KEEP...   delete from the working tree every folder of
 #        docs/results except the KEEP ones, and every policies/ folder (top level and in KEEP), so
 #        that a device call carries about 5 MB besides `.whl`; refuses if any of it is not committed
-#   bash docs/results/device_tree.sh restore        bring every deleted tracked file back from git
+#   bash docs/results/device_tree.sh restore        bring every tracked file missing from the working
+#        tree back from git (a deliberate deletion not yet committed too)
 # The deleted files are tracked, so nothing is lost if a session ends between the two.
 set -eu
 cd "$(git rev-parse --show-toplevel)"
