@@ -61,9 +61,9 @@ pub struct TrainCliArgs {
     pub resume: bool,
     /// Start the run in --out from this run's last checkpoint (its pools and candidates) with
     /// --config, which may change only what the finetuning reads: [finetune], [monitor],
-    /// pool.sampling / half_life / win_rate_power / opponent_every, schedule.finetune_*. For
-    /// comparing finetunings of one training phase: stop it with --stop-after selection, branch,
-    /// then resume it.
+    /// pool.sampling / half_life / win_rate_power / opponent_every / draw_seed,
+    /// schedule.finetune_* (train_config::BRANCHABLE). For comparing finetunings of one training
+    /// phase: stop it with --stop-after selection, branch, then resume it.
     #[arg(long, requires = "config", conflicts_with_all = ["resume", "coordinator"])]
     pub branch: Option<std::path::PathBuf>,
     /// Train N independent seeds together (vmapped on one device), each with its own pool.
