@@ -55,9 +55,10 @@ wheel: $(STAMP)
 	$(VENV)/bin/maturin build --release --out wheels
 
 # .whl for a device call (docs/results/device_setup.sh installs it there): this tree's wheel and
-# the cp312 wheels the GPU machine lacks, pinned as in requirements.txt. Rebuild after any change:
-# the device runs this wheel's code on the tree's configs.
-DEVICE_WHEELS := mujoco==3.17.0 mujoco-mjx==3.17.0 brax==0.14.2 trimesh==5.2.5 glfw==2.11.1 websockets==17.4
+# the cp312 wheels the GPU machine lacks: mujoco, mujoco-mjx and brax at requirements.txt's pins,
+# and three of their dependencies it lacks too. Rebuild after any change: the device runs this
+# wheel's code on the tree's configs.
+DEVICE_WHEELS := $(shell grep -E '^(mujoco|mujoco-mjx|brax)==' requirements.txt) trimesh==5.2.5 glfw==2.11.1 websockets==17.4
 device-wheels: wheel
 	rm -rf .whl && mkdir -p .whl && cp wheels/grasparl_mjx-*.whl .whl/
 	$(PY) -m pip download -q --no-deps --only-binary=:all: --python-version 3.12 --implementation cp \
