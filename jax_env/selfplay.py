@@ -3,7 +3,10 @@ inside one `lax.scan`, giving each agent its segment of experience (`learner.Seg
 
 The mover is either a learner (adversarial phase), a frozen pool member (finetuning, optionally
 with SPEC §2's per-episode observation delay/hold and action repeat, `Augment`), or the scripted
-movers of each slot (`mover=None`: vanilla RL, the w/o-ADV ablation, evaluation).
+movers of each slot (`mover=None`: vanilla RL, the w/o-ADV ablation, evaluation). In the
+adversarial phase some slots may keep scripted patterns (`scripted_slots`, the first ones) and the
+next `pool_slots` play a frozen pool member (`opponent`: fictitious self-play); the learning mover
+plays, and learns from, the rest.
 """
 
 from __future__ import annotations
@@ -44,6 +47,7 @@ class Carry:
     ret_robot: jax.Array      # [B] return of the running episode so far
     ret_mover: jax.Array
     aug: Augment | None = None
+    opponent: Any = None      # the frozen pool opponent's network carry (adversarial pool slots)
 
 
 def init_augment(batch: int, obs_dim: int, max_delay: int, max_hold: int, max_repeat: int) -> Augment:
@@ -54,14 +58,17 @@ def init_augment(batch: int, obs_dim: int, max_delay: int, max_hold: int, max_re
 
 
 def init_carry(env_state: State, robot: learner.LearnerState, mover: learner.LearnerState | None,
-               augment: tuple[int, int, int] | None = None) -> Carry:
+               augment: tuple[int, int, int] | None = None, opponent: bool = False) -> Carry:
+    """`opponent`: also a carry for a frozen pool opponent of the mover's network (pool slots)."""
     B = env_state.game.t.shape[0]
     g = env_state.game
     z = jnp.zeros(B)
     aug = None if augment is None else init_augment(B, g.obs_mover.shape[-1], *augment)
+    mover_carry = lambda: learner.init_carry(mover.cfg, g.obs_mover.shape[-1], B)
     return Carry(env=env_state, robot=learner.init_carry(robot.cfg, g.obs_robot.shape[-1], B),
-                 mover=None if mover is None else learner.init_carry(mover.cfg, g.obs_mover.shape[-1], B),
-                 done_prev=jnp.ones(B, bool), ret_robot=z, ret_mover=z, aug=aug)
+                 mover=None if mover is None else mover_carry(),
+                 done_prev=jnp.ones(B, bool), ret_robot=z, ret_mover=z, aug=aug,
+                 opponent=mover_carry() if opponent and mover is not None else None)
 
 
 def _perceive(a: Augment, obs: jax.Array, start: jax.Array, key: jax.Array) -> Augment:
@@ -82,9 +89,11 @@ def _perceive(a: Augment, obs: jax.Array, start: jax.Array, key: jax.Array) -> A
     return a.replace(delay=delay, hold=hold, repeat=repeat, buf=buf, seen=seen, t=t)
 
 
-def _act(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry, k: jax.Array):
+def _act(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry, k: jax.Array,
+         opponent: learner.LearnerState | None = None, pool: tuple[int, int] = (0, 0)):
     """Both agents' actions for the current observations (the mover's through its perturbation
-    in finetuning); the robot's as the velocity action the environment executes."""
+    in finetuning); the robot's as the velocity action the environment executes. With an
+    `opponent`, slots `pool[0]:pool[1]` take its action instead of the mover's."""
     k_r, k_m, k_a = jax.random.split(k, 3)
     g = c.env.game
     rc, ro = learner.act(robot, c.robot, g.obs_robot, c.done_prev, k_r)
@@ -101,12 +110,19 @@ def _act(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | No
         if aug is not None:
             a_m = jnp.where(((aug.t % aug.repeat) == 0)[:, None], a_m, aug.action)
             aug = aug.replace(action=a_m, t=aug.t + 1)
-    return (rc, ro, mc, mo, aug), env.robot_action(g, ro["action"]), a_m
+    oc = None
+    if opponent is not None and mover is not None:
+        # the whole batch through the small mover network is cheaper than gathering the slots;
+        # the mover's key, so a slot draws the same noise whichever policy plays it
+        oc, oo = learner.act(opponent, c.opponent, g.obs_mover, c.done_prev, k_m)
+        slot = jnp.arange(a_m.shape[0])
+        a_m = jnp.where(((slot >= pool[0]) & (slot < pool[1]))[:, None], oo["action"], a_m)
+    return (rc, ro, mc, mo, aug, oc), env.robot_action(g, ro["action"]), a_m
 
 
 def _after(c: Carry, acted: tuple, s: State, train_mover: bool) -> tuple[Carry, dict]:
     """The bookkeeping of one step: returns, done flags and what the segments record."""
-    rc, ro, mc, mo, aug = acted
+    rc, ro, mc, mo, aug, oc = acted
     g, ng = c.env.game, s.game
     done = ng.terminated | ng.truncated
     ret_r = c.ret_robot + ng.reward_robot
@@ -118,15 +134,16 @@ def _after(c: Carry, acted: tuple, s: State, train_mover: bool) -> tuple[Carry, 
            "ret_r": jnp.where(done, ret_r, 0.0), "ret_m": jnp.where(done, ret_m, 0.0),
            "diverged": ng.diverged}
     nc = Carry(env=s, robot=rc, mover=mc, done_prev=done, ret_robot=jnp.where(done, 0.0, ret_r),
-               ret_mover=jnp.where(done, 0.0, ret_m), aug=aug)
+               ret_mover=jnp.where(done, 0.0, ret_m), aug=aug, opponent=oc)
     return nc, out
 
 
 def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0: Carry, c_end: Carry,
-            o: dict, key: jax.Array, train_mover: bool, scripted_slots: int = 0):
+            o: dict, key: jax.Array, train_mover: bool, scripted_slots: int = 0, pool_slots: int = 0):
     """Both agents' segments (time major) and the rollout statistics from the stacked steps.
-    The mover's segment leaves out the first `scripted_slots` environments: their plates followed
-    scripted patterns, not its actions, so they are no experience of its own."""
+    The mover's segment leaves out the first `scripted_slots + pool_slots` environments: their
+    plates followed scripted patterns or a pool opponent, not its actions, so they are no
+    experience of its own."""
     k_b = jax.random.fold_in(key, 1)
     _, rb = learner.act(robot, c_end.robot, c_end.env.game.obs_robot, c_end.done_prev, k_b)
     seg_r = learner.Segment(obs=o["obs_r"], done_prev=o["done_prev"], raw=o["robot"]["raw"], logp=o["robot"]["logp"],
@@ -135,7 +152,7 @@ def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0:
     seg_m = None
     if mover is not None and train_mover:
         _, mb = learner.act(mover, c_end.mover, c_end.env.game.obs_mover, c_end.done_prev, k_b)
-        k = scripted_slots
+        k = scripted_slots + pool_slots
         own = lambda x: x[:, k:]          # [T, B, ...] -> the mover's own environments
         seg_m = learner.Segment(obs=own(o["obs_m"]), done_prev=own(o["done_prev"]), raw=own(o["mover"]["raw"]),
                                 logp=own(o["mover"]["logp"]), value=own(o["mover"]["value"]), reward=own(o["r_m"]),
@@ -151,30 +168,46 @@ def _finish(robot: learner.LearnerState, mover: learner.LearnerState | None, c0:
              "robot_return": o["ret_r"].sum() / episodes, "mover_return": o["ret_m"].sum() / episodes,
              "robot_reward": o["r_r"].mean(), "mover_reward": o["r_m"].mean(),
              "diverged": o["diverged"].sum()}
-    if mover is not None and scripted_slots > 0:
-        # the robot against the learned mover alone (success_rate mixes in the scripted slots)
-        k = scripted_slots
+    if mover is not None and scripted_slots + pool_slots > 0:
+        # the robot against the learned mover alone (success_rate mixes in the other slots)
+        k = scripted_slots + pool_slots
         stats["success_rate_mover"] = o["success"][:, k:].sum() / jnp.maximum(o["done"][:, k:].sum(), 1)
+    if mover is not None and pool_slots > 0:
+        # the pool opponent's games, for its win rate in the pool (`Pool::record`)
+        pool = slice(scripted_slots, scripted_slots + pool_slots)
+        stats["episodes_pool"] = o["done"][:, pool].sum()
+        stats["success_rate_pool"] = o["success"][:, pool].sum() / jnp.maximum(o["done"][:, pool].sum(), 1)
     return seg_r, seg_m, stats
 
 
 def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState | None, c: Carry,
-            key: jax.Array, steps: int, train_mover: bool = True, scripted_slots: int = 0
+            key: jax.Array, steps: int, train_mover: bool = True, scripted_slots: int = 0,
+            opponent: learner.LearnerState | None = None, pool_slots: int = 0
             ) -> tuple[Carry, learner.Segment, learner.Segment | None, dict]:
     """`steps` control steps of the batch; jit this with `env`, `steps` static (MJX backend).
     `train_mover=False` (a frozen mover) skips the mover's segment; with a mover, the first
-    `scripted_slots` environments keep their scripted patterns (`Env.step`)."""
+    `scripted_slots` environments keep their scripted patterns (`Env.step`) and the next
+    `pool_slots` play `opponent` (`c` needs its carry: `init_carry(..., opponent=True)`)."""
     if env.backend.name != "mjx":
         raise ValueError("rollout runs on the MJX backend (inside lax.scan); see NativeRollout")
+    opp, pool = _pool(opponent, pool_slots, scripted_slots)
 
     def step(c: Carry, k):
-        acted, a_r, a_m = _act(env, robot, mover, c, k)
+        acted, a_r, a_m = _act(env, robot, mover, c, k, opp, pool)
         s = env._step_mjx(c.env, a_r, a_m, scripted=mover is None, scripted_slots=scripted_slots)
         return _after(c, acted, s, train_mover)
 
     c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
-    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover, scripted_slots)
+    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover, scripted_slots, len(range(*pool)))
     return c_end, seg_r, seg_m, stats
+
+
+def _pool(opponent: learner.LearnerState | None, pool_slots: int, scripted_slots: int
+          ) -> tuple[learner.LearnerState | None, tuple[int, int]]:
+    """The opponent and its slot range, or none when there are no pool slots."""
+    if opponent is None or pool_slots == 0:
+        return None, (0, 0)
+    return opponent, (scripted_slots, scripted_slots + pool_slots)
 
 
 class NativeRollout:
@@ -183,13 +216,15 @@ class NativeRollout:
     game logic and the segments are those of `rollout`. The carry's physics state stays numpy
     (float64), outside every jitted function."""
 
-    def __init__(self, env: Env, train_mover: bool, scripted_slots: int = 0):
+    def __init__(self, env: Env, train_mover: bool, scripted_slots: int = 0, pool_slots: int = 0):
         if env.backend.name != "native":
             raise ValueError("NativeRollout needs the native backend")
         self.env = env
+        self.scripted_slots, self.pool_slots = scripted_slots, pool_slots
 
-        def act(robot, mover, c, k):
-            acted, a_r, a_m = _act(env, robot, mover, c, k)
+        def act(robot, mover, opponent, c, k):
+            opp, pool = _pool(opponent, pool_slots, scripted_slots)
+            acted, a_r, a_m = _act(env, robot, mover, c, k, opp, pool)
             gm, ctrl = env._pre(c.env.game, a_r, a_m, scripted=mover is None, scripted_slots=scripted_slots)
             return acted, gm, ctrl
 
@@ -200,22 +235,23 @@ class NativeRollout:
 
         self._act = jax.jit(act)
         self._post = jax.jit(post)
-        self._finish = jax.jit(lambda r, m, c0, c1, o, k: _finish(r, m, c0, c1, o, k, train_mover, scripted_slots))
+        self._finish = jax.jit(lambda r, m, c0, c1, o, k, p: _finish(r, m, c0, c1, o, k, train_mover, scripted_slots,
+                                                                      p), static_argnums=6)
 
-    def __call__(self, robot, mover, c: Carry, key: jax.Array, steps: int):
+    def __call__(self, robot, mover, c: Carry, key: jax.Array, steps: int, opponent=None):
         phys = c.env.phys
         c = c.replace(env=c.env.replace(phys=None))
         c0, outs = c, []
         backend = self.env.backend
         for k in jax.random.split(key, steps):
-            acted, gm, ctrl = self._act(robot, mover, c, k)
+            acted, gm, ctrl = self._act(robot, mover, opponent, c, k)
             phys, qpos, qvel, c_any, c_last = backend.step(phys, np.asarray(ctrl), np.asarray(gm.obj_id))
             c, out = self._post(c, acted, gm, qpos, qvel, c_any, c_last)
             g = c.env.game
             phys = backend.reset_where(np.asarray(g.terminated | g.truncated), phys, np.asarray(g.qpos, np.float64))
             outs.append(out)
         o = jax.tree.map(lambda *x: jnp.stack(x), *outs)
-        seg_r, seg_m, stats = self._finish(robot, mover, c0, c, o, key)
+        seg_r, seg_m, stats = self._finish(robot, mover, c0, c, o, key, 0 if opponent is None else self.pool_slots)
         return c.replace(env=c.env.replace(phys=phys)), seg_r, seg_m, stats
 
 

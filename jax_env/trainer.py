@@ -36,7 +36,7 @@ from .env import Env
 from .learner import LearnerConfig, LearnerState
 
 TRAINER_KEYS = {"env", "robot", "mover", "batch", "unroll", "seeds", "seed", "train_patterns", "augment", "devices",
-                "distributed", "backend", "scripted_share", "finetune_env"}
+                "distributed", "backend", "scripted_share", "pool_share", "finetune_env"}
 PHASES = ("adversarial", "scripted", "finetune")
 POLICY_PREFIXES = ("params/", "norm/")
 Map = list[tuple[str, str, list[int], bytes]]
@@ -175,6 +175,13 @@ class Trainer:
         self.scripted_slots = int(round(share * self.batch))
         if not 0.0 <= share < 1.0 or self.scripted_slots >= self.batch:
             raise ValueError("scripted_share must be in [0, 1) and leave the mover at least one environment")
+        # fictitious self-play: in the adversarial phase the next this share of the environments
+        # plays a frozen pool member (set_opponents), the learning mover the rest
+        pool_share = float(cfg.get("pool_share", 0.0))
+        self.pool_slots = int(round(pool_share * self.batch))
+        if not 0.0 <= pool_share < 1.0 or self.scripted_slots + self.pool_slots >= self.batch:
+            raise ValueError("pool_share must be in [0, 1) and, with scripted_share, leave the mover at least one "
+                             "environment")
         # "mjx": everything inside jit on any device; "native": MuJoCo's C physics on the CPU cores
         # (selfplay.NativeRollout), the learners still in JAX
         self.backend = str(cfg.get("backend", "mjx"))
@@ -226,15 +233,17 @@ class Trainer:
         s = self.env.reset(jax.random.fold_in(jax.random.key(self.seed), 1000 + reset_seed), batch=S * B)
         mover = self._mover_of(phase)
         aug = self.augment if phase == "finetune" else None
+        opp = self._plays_opponent(phase)
         self.phase = phase
         if self.backend == "native":
             # one carry per seed (its physics state numpy, outside jit); seeds run one after another
             part = lambda i: jax.tree.map(lambda x: x[i * B:(i + 1) * B], s)
             self.carry = [selfplay.init_carry(part(i), _index(self.robot, i),
-                                              None if mover is None else _index(mover, i), aug) for i in range(S)]
+                                              None if mover is None else _index(mover, i), aug, opp)
+                          for i in range(S)]
             return
         s = jax.tree.map(lambda x: x.reshape((S, B) + x.shape[1:]), s)
-        self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug))(
+        self.carry = jax.vmap(lambda e, r, m: selfplay.init_carry(e, r, m, aug, opp))(
             s, self.robot, mover) if mover is not None else jax.vmap(lambda e, r: selfplay.init_carry(e, r, None))(
             s, self.robot)
         self.carry = devices.shard(self.carry, self.mesh, B, axis=1)
@@ -247,13 +256,19 @@ class Trainer:
         """The learning mover, none (scripted movers) or the frozen pool opponent."""
         return {"adversarial": self.mover, "scripted": None, "finetune": self.opponent}[phase]
 
-    def _iterate_one(self, robot: LearnerState, mover: LearnerState | None, carry: selfplay.Carry, key: jax.Array,
-                     gamma_r, gamma_m, lr_r, lr_m, phase: str):
+    def _plays_opponent(self, phase: str) -> bool:
+        """Whether `phase` has pool slots: the adversarial phase with `pool_share`. Until the
+        orchestrator sets one (the pool is empty), they play the mover's initial policy."""
+        return phase == "adversarial" and self.pool_slots > 0
+
+    def _iterate_one(self, robot: LearnerState, mover: LearnerState | None, opponent: LearnerState | None,
+                     carry: selfplay.Carry, key: jax.Array, gamma_r, gamma_m, lr_r, lr_m, phase: str):
         k_roll, k_r, k_m = jax.random.split(key, 3)
         train_mover = phase == "adversarial"
         robot = learner.set_learning_rate(robot, lr_r)
         carry, seg_r, seg_m, stats = selfplay.rollout(self._env_of(phase), robot, mover, carry, k_roll, self.unroll,
-                                                      train_mover=train_mover, scripted_slots=self.scripted_slots)
+                                                      train_mover=train_mover, scripted_slots=self.scripted_slots,
+                                                      opponent=opponent, pool_slots=self.pool_slots)
         robot, mover, metrics = self._learn(robot, mover, seg_r, seg_m, stats, k_r, k_m, gamma_r, gamma_m, lr_m,
                                             train_mover)
         return robot, mover, carry, metrics
@@ -281,9 +296,11 @@ class Trainer:
         env = self._env_of(self.phase)
         key = (train_mover, env is self.env)  # scripted and finetune phases share one unless rewards differ
         if key not in self._native:
-            self._native[key] = selfplay.NativeRollout(env, train_mover, self.scripted_slots)
+            self._native[key] = selfplay.NativeRollout(env, train_mover, self.scripted_slots,
+                                                       self.pool_slots if train_mover else 0)
         roll = self._native[key]
         movers = self._mover_of(self.phase)
+        opponents = self.opponent if self._plays_opponent(self.phase) else None
         ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)
         k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
         segs = []
@@ -291,7 +308,8 @@ class Trainer:
             # acting only: `_learn_all` sets the learning rate of the update
             robot = _index(self.robot, i)
             mover = None if movers is None else _index(movers, i)
-            self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll[i], self.unroll)
+            opponent = None if opponents is None else _index(opponents, i)
+            self.carry[i], seg_r, seg_m, stats = roll(robot, mover, self.carry[i], k_roll[i], self.unroll, opponent)
             segs.append((seg_r, seg_m, stats))
         # the seeds' updates vmapped, as on MJX: one call with batched matrices instead of S
         # small ones (3 seeds x 256 on 2 CPU cores: 850 against 808 env steps/s, both at once)
@@ -307,12 +325,15 @@ class Trainer:
                                                          gamma_r, gamma_m, lr_m, train_mover)
         return jax.vmap(f)(robot, mover, seg_r, seg_m, stats, k_r, k_m)
 
-    def _iterate_all(self, robot, mover, carry, keys, gamma_r, gamma_m, lr_r, lr_m, phase: str):
-        f = lambda r, m, c, k: self._iterate_one(r, m, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
+    def _iterate_all(self, robot, mover, opponent, carry, keys, gamma_r, gamma_m, lr_r, lr_m, phase: str):
+        f = lambda r, m, o, c, k: self._iterate_one(r, m, o, c, k, gamma_r, gamma_m, lr_r, lr_m, phase)
         if mover is None:
-            r, _, c, m = jax.vmap(lambda r, c, k: f(r, None, c, k))(robot, carry, keys)
+            r, _, c, m = jax.vmap(lambda r, c, k: f(r, None, None, c, k))(robot, carry, keys)
             return r, None, devices.constrain(c, self.mesh, self.batch, axis=1), m
-        r, mv, c, m = jax.vmap(f)(robot, mover, carry, keys)
+        if opponent is None:
+            r, mv, c, m = jax.vmap(lambda r, m, c, k: f(r, m, None, c, k))(robot, mover, carry, keys)
+        else:
+            r, mv, c, m = jax.vmap(f)(robot, mover, opponent, carry, keys)
         return r, mv, devices.constrain(c, self.mesh, self.batch, axis=1), m
 
     def iterate(self, iteration: int, gamma_robot: float, gamma_mover: float, lr_robot: float,
@@ -330,8 +351,9 @@ class Trainer:
         if self.backend == "native":
             robot, mover, carry, metrics = self._iterate_native(keys, *args)
         else:
-            robot, mover, carry, metrics = devices.call(self._iterate, self.robot, mover, self.carry, keys, *args,
-                                                        phase=self.phase)
+            opponent = self.opponent if self._plays_opponent(self.phase) else None
+            robot, mover, carry, metrics = devices.call(self._iterate, self.robot, mover, opponent, self.carry, keys,
+                                                        *args, phase=self.phase)
         metrics = devices.fetch(metrics)
         seconds = time.perf_counter() - t0
         self.robot, self.carry = robot, carry
@@ -373,17 +395,19 @@ class Trainer:
             self.mover = st
 
     def set_opponents(self, maps: Sequence[Map]) -> None:
-        """The frozen mover policy each seed plays in finetuning (pool members)."""
+        """The frozen mover policy each seed plays in finetuning, or in the adversarial phase's
+        pool slots (pool members)."""
         self.opponent = self._load(self.mover, maps, "policy")
-        if self.phase == "finetune" and self.carry is not None:
+        field = {"finetune": "mover", "adversarial": "opponent"}.get(self.phase or "")
+        if field is not None and self.carry is not None and (field == "mover" or self._plays_opponent(self.phase)):
             B = self.batch
             fresh = learner.init_carry(self.mover_cfg, self.obs_mover, B)
-            # a new opponent starts from a fresh recurrent state (its episodes restart too)
+            # a new opponent starts from a fresh recurrent state
             if self.backend == "native":
-                self.carry = [c.replace(mover=fresh) for c in self.carry]
+                self.carry = [c.replace(**{field: fresh}) for c in self.carry]
                 return
-            self.carry = self.carry.replace(mover=jax.tree.map(lambda x: jnp.broadcast_to(x, (self.seeds,) + x.shape),
-                                                               fresh))
+            self.carry = self.carry.replace(**{field: jax.tree.map(
+                lambda x: jnp.broadcast_to(x, (self.seeds,) + x.shape), fresh)})
 
     def agree(self, flag: bool) -> bool:
         """Process 0's value of a clock-made decision (checkpoint due, time up) on every process."""

@@ -103,6 +103,39 @@ def test_a_mixed_opponent_keeps_scripted_slots_out_of_the_movers_segment():
     assert all(np.isfinite(float(v)) for v in m.values())
 
 
+def test_pool_slots_play_the_frozen_opponent_and_stay_out_of_the_movers_segment():
+    """`pool_slots=1` after `scripted_slots=1` (run.pool_share, fictitious self-play): slot 1's
+    plate follows the frozen opponent exactly as a rollout whose mover is that opponent, slot 2
+    the learning mover exactly as without pool slots, and the mover learns from slot 2 alone."""
+    cfg = LearnerConfig(network="lstm", hidden=(32,), lstm_units=16, epochs=1, minibatches=1)
+    B, T = 3, 8
+    env = Env(EnvConfig(max_steps=6), backend="native")
+    robot = learner.init(jax.random.key(0), cfg, 37, 5)
+    mover = learner.init(jax.random.key(1), cfg, 40, 3)
+    # another policy, its action means well away from the mover's (fresh networks' are near 0)
+    opponent = learner.init(jax.random.key(7), cfg, 40, 3)
+    opponent = opponent.replace(params=jax.tree.map(lambda x: 20.0 * x, opponent.params))
+    s = env.reset(jax.random.key(2), batch=B)
+    out = {}
+    for name, m, o, p in (("pool", mover, opponent, 1), ("learned", mover, None, 0), ("opponent", opponent, None, 0)):
+        c = selfplay.init_carry(s, robot, m, opponent=o is not None)
+        assert (c.opponent is None) == (o is None)
+        out[name] = selfplay.NativeRollout(env, train_mover=True, scripted_slots=1, pool_slots=p)(
+            robot, m, c, jax.random.key(3), T, o)
+    c_pool, r_pool, m_pool, st_pool = out["pool"]
+    _, r_learned, m_learned, _ = out["learned"]
+    _, r_opp, _, _ = out["opponent"]
+    assert m_pool.obs.shape == (T, B - 2, 40) and m_pool.bootstrap.shape == (B - 2,)
+    assert jax.tree.map(lambda x: x.shape[0], c_pool.opponent) == (B, B)
+    same = functools.partial(np.testing.assert_allclose, rtol=0, atol=1e-6)
+    same(np.asarray(r_pool.obs[:, :2]), np.asarray(r_opp.obs[:, :2]))     # scripted slot 0, opponent slot 1
+    same(np.asarray(r_pool.obs[:, 2]), np.asarray(r_learned.obs[:, 2]))
+    assert np.abs(np.asarray(r_learned.obs[:, 1] - r_opp.obs[:, 1])).max() > 1e-4
+    for f in ("obs", "raw", "logp", "reward", "done_prev"):
+        same(np.asarray(getattr(m_pool, f)), np.asarray(getattr(m_learned, f))[:, 1:])
+    assert int(st_pool["episodes_pool"]) == 1 and "success_rate_pool" in st_pool and "success_rate_mover" in st_pool
+
+
 def test_the_seed_flat_evaluation_gives_each_slot_its_own_seeds_policy(native_env):
     """evaluate(seeds=S) steps S copies of the slots as one flat batch, slot-major (entry i*S + s
     is slot i under seed s): each entry's action and carry are those of its own seed's policy."""

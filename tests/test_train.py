@@ -117,9 +117,10 @@ def _state(run: pathlib.Path):
 def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_finite_updates(tmp_path):
     """Two robot seeds share one pool (`--population 2`); SIGKILL mid-way, `--resume`. On the
     native physics (the bookkeeping under test is the same for both backends, and MJX's
-    compilation would make this the slowest test by minutes)."""
+    compilation would make this the slowest test by minutes). Half the training environments play
+    pool movers (`run.pool_share`), so the resumed run reloads its training-phase opponents too."""
     text = (ROOT / "configs" / "smoke.toml").read_text().replace("train_env_steps = 256", "train_env_steps = 640")
-    text = text.replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
+    text = text.replace("[run]\n", "[run]\nbackend = \"native\"\npool_share = 0.5\n", 1)
     cfg = tmp_path / "smoke.toml"
     cfg.write_text(text)
     run = tmp_path / "run"
@@ -141,6 +142,7 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
     assert committed["phase"] == "train" and committed["iteration"] >= 6
     pool_at_kill = committed["pools"][0]
     assert pool_at_kill["members"], "snapshots every 2 iterations"
+    assert all(o in [m["id"] for m in pool_at_kill["members"]] for o in committed["opponents"])
     # the rollback happened before the kill: metrics say so, and iteration 1 was redone
     events = [json.loads(line) for line in (run / "metrics.jsonl").read_text().splitlines()]
     assert any(e.get("event") == "rollback" and e["at_iteration"] == 1 for e in events)
@@ -275,8 +277,9 @@ def test_killed_population_run_resumes_with_the_same_pool_and_rolls_back_non_fin
 def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path):
     """`run.backend = "native"` (MuJoCo's C engine stepped from Python, learners in JAX): the
     smoke run goes through training (its first 3 iterations a scripted warm-up), selection and
-    finetuning to its policies, and `bench train --backend native` prints the figures of that path."""
-    text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\n", 1)
+    finetuning to its policies, and `bench train --backend native` prints the figures of that path.
+    Half its environments play pool movers once the pool has one (`run.pool_share`)."""
+    text = (ROOT / "configs" / "smoke.toml").read_text().replace("[run]\n", "[run]\nbackend = \"native\"\npool_share = 0.5\n", 1)
     text += "\n[finetune]\nkeep_better = true\n\n[finetune.env]\np_time = -1.0\n"
     text = text.replace("finetune_env_steps = 128",
                         "finetune_env_steps = 128\nmover_learning_rate = 2e-3\nwarmup_env_steps = 96", 1)
@@ -303,6 +306,12 @@ def test_a_run_on_the_native_cpu_physics_trains_all_phases_and_benches(tmp_path)
     state = json.loads((tmp_path / "run" / "state.json").read_text())
     pool = state["pools"][0]
     assert pool["next_id"] == 3 and [m["iteration"] for m in pool["members"]] == [4, 6, 8]
+    # fictitious self-play: after the warm-up the pool slots report their games; from the first
+    # snapshot (iteration 4) on they play drawn members, whose win rates count those games
+    assert ["episodes_pool" in m for m in its[:8]] == [False] * 3 + [True] * 5
+    drawn = [m.get("opponents") for m in its[:8]]
+    assert drawn[:4] == [None] * 4 and all(d is not None and d[0] in (0, 1, 2) for d in drawn[4:]), drawn
+    assert sum(m["episodes_pool"][0] for m in its[4:8]) > 0
     # the run records its physics, defaults included; resumed after a default changed (here: the
     # state says 6 Newton iterations), it stops and says where to pin the old value
     assert state["physics"] == EnvConfig().physics

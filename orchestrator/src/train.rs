@@ -214,6 +214,12 @@ impl<'py> Run<'py> {
         phase == Phase::Finetune && self.cfg.run.mode == Mode::Adversarial
     }
 
+    /// Whether the training phase's pool slots play pool movers (`run.pool_share`, fictitious
+    /// self-play), once the pool has members.
+    fn trains_against_pool(&self, phase: Phase) -> bool {
+        phase == Phase::Train && self.cfg.run.mode == Mode::Adversarial && self.cfg.run.pool_share > 0.0
+    }
+
     /// Whether the iteration that starts at `env_steps` of the training phase belongs to the
     /// scripted warm-up (`schedule.warmup_env_steps`, adversarial mode).
     fn warming_up(&self, phase: Phase, env_steps: u64) -> bool {
@@ -288,7 +294,8 @@ impl<'py> Run<'py> {
         }
         // a run stopped at the start of finetuning has drawn no opponents yet: its first
         // iteration draws them
-        if self.plays_pool(self.st.phase) && self.st.opponents.iter().all(Option::is_some) {
+        let pooled = self.plays_pool(self.st.phase) || self.trains_against_pool(self.st.phase);
+        if pooled && self.st.opponents.iter().all(Option::is_some) {
             self.load_opponents()?;
         }
         Ok(())
@@ -361,6 +368,7 @@ impl<'py> Run<'py> {
             (_, Mode::Adversarial) => (sched.learning_rate, sched.mover_lr()),
         };
         let pool_opponents = self.plays_pool(phase);
+        let train_pool = self.trains_against_pool(phase);
         let mut py_phase = self.py_phase(phase, self.st.env_steps);
         self.t.start(py_phase, self.st.env_steps)?;
         let bar = self.progress(phase, iters * self.per_iter());
@@ -382,7 +390,12 @@ impl<'py> Run<'py> {
             }
             let lr_m = if warm { 0.0 } else { lr_m };
             if pool_opponents && it.is_multiple_of(self.cfg.pool.opponent_every) {
-                self.draw_opponents(it)?;
+                self.draw_opponents(it, phase)?;
+            }
+            // the pool slots wait for the first snapshot (and the end of a warm-up)
+            let fsp = train_pool && !warm && self.st.pools.iter().all(|p| !p.members.is_empty());
+            if fsp && it.is_multiple_of(self.cfg.pool.opponent_every) {
+                self.draw_opponents(it, phase)?;
             }
             if inject == Some(it) && self.st.rollbacks == 0 && phase == Phase::Train {
                 self.t.inject_nan()?;
@@ -428,8 +441,8 @@ impl<'py> Run<'py> {
             for (k, v) in &m.values {
                 line[k] = json!(v);
             }
-            if pool_opponents {
-                self.record_games(&m)?;
+            if pool_opponents || (fsp && self.st.opponents.iter().all(Option::is_some)) {
+                self.record_games(&m, phase)?;
                 line["opponents"] = json!(self.st.opponents);
             }
             self.append_metrics(&line)?;
@@ -470,6 +483,15 @@ impl<'py> Run<'py> {
                 ]);
                 save_map(&self.dir.join("pool").join(g.to_string()).join(&member.file), map, &meta)?;
             }
+            // a pool opponent the snapshot evicted is replaced at once, so that every checkpoint's
+            // opponents are in the pool (a resumed run loads them)
+            let evicted = (0..self.seeds).any(|i| {
+                self.st.opponents[i]
+                    .is_some_and(|id| !self.st.pools[self.pool_of(i)].members.iter().any(|m| m.id == id))
+            });
+            if self.trains_against_pool(Phase::Train) && evicted {
+                self.draw_opponents(it, Phase::Train)?;
+            }
         }
         if it.is_multiple_of(self.cfg.selection.candidate_every) || last {
             let maps = self.t.get_state("robot", "policy")?;
@@ -488,14 +510,18 @@ impl<'py> Run<'py> {
         Ok(())
     }
 
-    fn draw_opponents(&mut self, it: u64) -> Result<()> {
+    /// Each seed's opponent for the iterations from `it` of `phase` (finetuning, or the training
+    /// phase's pool slots), drawn from its pool.
+    fn draw_opponents(&mut self, it: u64, phase: Phase) -> Result<()> {
         let p = &self.cfg.pool;
+        // the training phase's draws are another sequence than finetuning's
+        let it = if phase == Phase::Train { it | 1 << 40 } else { it };
         for i in 0..self.seeds {
             let pool = &self.st.pools[self.pool_of(i)];
             let draw = draw_hash(self.cfg.run.seed, it, i, self.st.rollbacks as u64, p.draw_seed);
             let idx = pool
                 .sample(p.sampling, p.half_life, p.win_rate_power, draw)
-                .context("finetuning needs a non-empty pool")?;
+                .context("playing pool movers needs a non-empty pool")?;
             self.st.opponents[i] = Some(pool.members[idx].id);
         }
         self.load_opponents()
@@ -512,9 +538,13 @@ impl<'py> Run<'py> {
         self.t.set_opponents(&maps)
     }
 
-    fn record_games(&mut self, m: &crate::trainer::IterMetrics) -> Result<()> {
-        let eps = m.values.get("episodes").cloned().unwrap_or_default();
-        let sr = m.values.get("success_rate").cloned().unwrap_or_default();
+    /// The opponents' games of the iteration (the pool slots' alone in the training phase), for
+    /// their win rates.
+    fn record_games(&mut self, m: &crate::trainer::IterMetrics, phase: Phase) -> Result<()> {
+        let (e, s) =
+            if phase == Phase::Train { ("episodes_pool", "success_rate_pool") } else { ("episodes", "success_rate") };
+        let eps = m.values.get(e).cloned().unwrap_or_default();
+        let sr = m.values.get(s).cloned().unwrap_or_default();
         for i in 0..self.seeds {
             let (Some(id), Some(n), Some(s)) = (self.st.opponents[i], eps.get(i), sr.get(i)) else { continue };
             let g = self.pool_of(i);
@@ -727,7 +757,7 @@ fn trainer_config(cfg: &TrainConfig, batch: u32, seeds: u32, dist: Option<&Distr
     let mut c = json!({"env": cfg.env, "robot": cfg.robot, "mover": cfg.mover, "batch": batch, "unroll": cfg.run.unroll,
         "seeds": seeds, "seed": cfg.run.seed, "devices": cfg.run.devices, "backend": cfg.run.backend, "train_patterns": ["line", "sine", "circle"],
         "augment": [f.max_delay, f.max_hold, f.max_repeat], "scripted_share": cfg.run.scripted_share,
-        "finetune_env": f.env});
+        "pool_share": cfg.run.pool_share, "finetune_env": f.env});
     if let Some(d) = dist {
         c["distributed"] = json!({"coordinator": d.coordinator, "processes": d.processes, "process_id": d.process_id});
     }
@@ -990,6 +1020,8 @@ pub fn train(py: Python<'_>, a: &TrainArgs) -> Result<TrainSummary> {
                 }
                 run.st.phase = Phase::Selection;
                 run.st.iteration = 0;
+                // the training phase's pool opponents (`run.pool_share`) are not finetuning's
+                run.st.opponents = vec![None; run.seeds];
                 run.checkpoint()?;
                 if a.stop_after == Some(StopAfter::Train) {
                     break false;

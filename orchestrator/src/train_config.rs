@@ -56,6 +56,12 @@ pub struct RunConfig {
     /// scripted train patterns in both phases with a mover; the mover learns from the rest only.
     /// 0 is the paper's game (every plate moved by the mover).
     pub scripted_share: f64,
+    /// Fictitious self-play (adversarial mode): in the training phase this share of each seed's
+    /// environments (after the scripted ones) plays a frozen mover drawn from the pool every
+    /// `pool.opponent_every` iterations, as finetuning does; the learning mover plays, and learns
+    /// from, the rest. Until the first snapshot the share plays the mover's initial policy. 0 is
+    /// the paper's game (the robot plays the current mover only).
+    pub pool_share: f64,
 }
 
 impl Default for RunConfig {
@@ -71,6 +77,7 @@ impl Default for RunConfig {
             devices: 0,
             backend: Physics::Mjx,
             scripted_share: 0.0,
+            pool_share: 0.0,
         }
     }
 }
@@ -433,6 +440,19 @@ impl TrainConfig {
             r.scripted_share == 0.0 || r.mode == Mode::Adversarial,
             "mixes scripted and learned movers: needs mode = \"adversarial\"",
         );
+        let slots = |share: f64| (share * r.batch as f64).round();
+        bad(
+            "run",
+            "pool_share",
+            (0.0..1.0).contains(&r.pool_share) && slots(r.scripted_share) + slots(r.pool_share) < r.batch as f64,
+            "must be in [0, 1) and, with scripted_share, leave the mover at least one environment",
+        );
+        bad(
+            "run",
+            "pool_share",
+            r.pool_share == 0.0 || r.mode == Mode::Adversarial,
+            "plays pool movers beside the learning one: needs mode = \"adversarial\"",
+        );
         bad("schedule", "train_env_steps", s.train_env_steps >= 1, "must be positive");
         bad(
             "schedule",
@@ -629,6 +649,12 @@ mod tests {
         let err = TrainConfig::parse(p, "[run]\nscripted_share = 1.0\n").unwrap_err();
         assert!(err.contains("run.scripted_share") && err.contains("line 2"), "{err}");
         let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\nscripted_share = 0.5\n").unwrap_err();
+        assert!(err.contains("adversarial") && err.contains("line 3"), "{err}");
+        // fictitious self-play: pool slots beside the scripted ones leave the mover an environment
+        assert!(TrainConfig::parse(p, "[run]\npool_share = 0.5\nscripted_share = 0.25\n").is_ok());
+        let err = TrainConfig::parse(p, "[run]\nbatch = 4\npool_share = 0.5\nscripted_share = 0.5\n").unwrap_err();
+        assert!(err.contains("run.pool_share") && err.contains("line 3"), "{err}");
+        let err = TrainConfig::parse(p, "[run]\nmode = \"scripted\"\npool_share = 0.5\n").unwrap_err();
         assert!(err.contains("adversarial") && err.contains("line 3"), "{err}");
         // the scripted warm-up: part of the training phase, in the adversarial mode only
         assert!(TrainConfig::parse(p, "[schedule]\ntrain_env_steps = 10\nwarmup_env_steps = 5\n").is_ok());
