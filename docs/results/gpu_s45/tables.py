@@ -13,7 +13,7 @@ gpu_s41 = gpu_s43.gpu_s41
 
 SOURCES = (("docs/results/gpu_s45/eval", "gpu_grasparl_parts_7030_pop_fsp",
             "GraspARL `open_pads`, R_b on parts, fictitious self-play (pool_share 0.5), population "
-            "finetuning by win rate, DEVICE (MJX), 2.1 M + 0.9 M"),) + gpu_s43.SOURCES
+            "finetuning by win rate, H200 (MJX), 2.1 M + 0.9 M"),) + gpu_s43.SOURCES
 
 if __name__ == "__main__":
     gpu_s41.gpu_s33.table(SOURCES)
