@@ -398,8 +398,9 @@ class Trainer:
         """The frozen mover policy each seed plays in finetuning, or in the adversarial phase's
         pool slots (pool members)."""
         self.opponent = self._load(self.mover, maps, "policy")
-        field = {"finetune": "mover", "adversarial": "opponent"}.get(self.phase or "")
-        if field is not None and self.carry is not None and (field == "mover" or self._plays_opponent(self.phase)):
+        phase = self.phase or ""
+        field = "mover" if phase == "finetune" else "opponent" if self._plays_opponent(phase) else None
+        if field is not None and self.carry is not None:
             B = self.batch
             fresh = learner.init_carry(self.mover_cfg, self.obs_mover, B)
             # a new opponent starts from a fresh recurrent state

@@ -485,11 +485,11 @@ impl<'py> Run<'py> {
             }
             // a pool opponent the snapshot evicted is replaced at once, so that every checkpoint's
             // opponents are in the pool (a resumed run loads them)
-            let evicted = (0..self.seeds).any(|i| {
+            let evicted = |i: usize| {
                 self.st.opponents[i]
                     .is_some_and(|id| !self.st.pools[self.pool_of(i)].members.iter().any(|m| m.id == id))
-            });
-            if self.trains_against_pool(Phase::Train) && evicted {
+            };
+            if self.trains_against_pool(Phase::Train) && (0..self.seeds).any(evicted) {
                 self.draw_opponents(it, Phase::Train)?;
             }
         }
