@@ -198,7 +198,7 @@ def rollout(env: Env, robot: learner.LearnerState, mover: learner.LearnerState |
         return _after(c, acted, s, train_mover)
 
     c_end, o = jax.lax.scan(step, c, jax.random.split(key, steps))
-    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover, scripted_slots, len(range(*pool)))
+    seg_r, seg_m, stats = _finish(robot, mover, c, c_end, o, key, train_mover, scripted_slots, pool[1] - pool[0])
     return c_end, seg_r, seg_m, stats
 
 
