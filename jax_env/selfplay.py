@@ -220,7 +220,7 @@ class NativeRollout:
         if env.backend.name != "native":
             raise ValueError("NativeRollout needs the native backend")
         self.env = env
-        self.scripted_slots, self.pool_slots = scripted_slots, pool_slots
+        self.pool_slots = pool_slots
 
         def act(robot, mover, opponent, c, k):
             opp, pool = _pool(opponent, pool_slots, scripted_slots)

@@ -261,6 +261,10 @@ class Trainer:
         orchestrator sets one (the pool is empty), they play the mover's initial policy."""
         return phase == "adversarial" and self.pool_slots > 0
 
+    def _opponent_of(self, phase: str) -> LearnerState | None:
+        """The frozen opponent of `phase`'s pool slots, or none without them."""
+        return self.opponent if self._plays_opponent(phase) else None
+
     def _iterate_one(self, robot: LearnerState, mover: LearnerState | None, opponent: LearnerState | None,
                      carry: selfplay.Carry, key: jax.Array, gamma_r, gamma_m, lr_r, lr_m, phase: str):
         k_roll, k_r, k_m = jax.random.split(key, 3)
@@ -300,7 +304,7 @@ class Trainer:
                                                        self.pool_slots if train_mover else 0)
         roll = self._native[key]
         movers = self._mover_of(self.phase)
-        opponents = self.opponent if self._plays_opponent(self.phase) else None
+        opponents = self._opponent_of(self.phase)
         ks = jax.vmap(lambda k: jax.random.split(k, 3))(keys)
         k_roll, k_r, k_m = ks[:, 0], ks[:, 1], ks[:, 2]
         segs = []
@@ -351,7 +355,7 @@ class Trainer:
         if self.backend == "native":
             robot, mover, carry, metrics = self._iterate_native(keys, *args)
         else:
-            opponent = self.opponent if self._plays_opponent(self.phase) else None
+            opponent = self._opponent_of(self.phase)
             robot, mover, carry, metrics = devices.call(self._iterate, self.robot, mover, opponent, self.carry, keys,
                                                         *args, phase=self.phase)
         metrics = devices.fetch(metrics)

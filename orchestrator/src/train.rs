@@ -389,12 +389,9 @@ impl<'py> Run<'py> {
                 self.t.start(py_phase, self.st.env_steps)?;
             }
             let lr_m = if warm { 0.0 } else { lr_m };
-            if pool_opponents && it.is_multiple_of(self.cfg.pool.opponent_every) {
-                self.draw_opponents(it, phase)?;
-            }
-            // the pool slots wait for the first snapshot (and the end of a warm-up)
+            // the training phase's pool slots wait for the first snapshot (and the end of a warm-up)
             let fsp = train_pool && !warm && self.st.pools.iter().all(|p| !p.members.is_empty());
-            if fsp && it.is_multiple_of(self.cfg.pool.opponent_every) {
+            if (pool_opponents || fsp) && it.is_multiple_of(self.cfg.pool.opponent_every) {
                 self.draw_opponents(it, phase)?;
             }
             if inject == Some(it) && self.st.rollbacks == 0 && phase == Phase::Train {

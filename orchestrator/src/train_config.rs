@@ -428,10 +428,12 @@ impl TrainConfig {
             "must divide the batch (0: all local devices)",
         );
         bad("run", "checkpoint_minutes", r.checkpoint_minutes > 0.0, "must be positive");
+        // environments a share takes, rounded as jax_env/trainer.py does
+        let slots = |share: f64| (share * r.batch as f64).round();
         bad(
             "run",
             "scripted_share",
-            (0.0..1.0).contains(&r.scripted_share) && (r.scripted_share * r.batch as f64).round() < r.batch as f64,
+            (0.0..1.0).contains(&r.scripted_share) && slots(r.scripted_share) < r.batch as f64,
             "must be in [0, 1) and leave the mover at least one environment",
         );
         bad(
@@ -440,7 +442,6 @@ impl TrainConfig {
             r.scripted_share == 0.0 || r.mode == Mode::Adversarial,
             "mixes scripted and learned movers: needs mode = \"adversarial\"",
         );
-        let slots = |share: f64| (share * r.batch as f64).round();
         bad(
             "run",
             "pool_share",
