@@ -102,6 +102,12 @@ class EnvConfig:
     # for every grasp it allows: at -r_success, 3 M open_pads robots gained 0.04 above speed ratio
     # 0.5 and lost 0.014 below, and the movers were no faster. An error with the zero-sum mover.
     mover_r_success: float = 0.0
+    # The grasparl mover's reward on the step the object falls off the plate (SPEC §1: none, 0).
+    # With mover_r_success < 0 alone, a fall ends the game at no cost to the mover, so a mover that
+    # plans far enough (mover_gamma near 1) could learn to shake the object off rather than keep it
+    # from the gripper. Set both to one value and every episode that ends before the time limit is
+    # the mover's loss. An error with the zero-sum mover, which already gets -p_out.
+    mover_r_fell: float = 0.0
     r_success: float = 10.0
     p_out: float = -0.1
     w_dis: float = 1.0
@@ -193,6 +199,9 @@ class EnvConfig:
             # the zero-sum mover already gets -r_success on the robot's success step
             raise ValueError("env.mover_r_success applies to mover_reward = 'grasparl' only; "
                              "the zero-sum mover already gets -r_success")
+        if self.mover_reward == "zero_sum" and self.mover_r_fell != 0.0:
+            raise ValueError("env.mover_r_fell applies to mover_reward = 'grasparl' only; "
+                             "the zero-sum mover already gets -p_out")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:
             raise ValueError("env.speed_ratio_low/high must satisfy 0 <= low < high <= 1")
         if self.substeps < 1 or self.max_steps < 1 or self.control_dt <= 0:

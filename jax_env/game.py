@@ -312,6 +312,7 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     if cfg.mover_reward == "grasparl":
         r2 = -p_dis + jnp.where(d12 < cfg.d_safe, -cfg.d_safe, 0.0)
         r2 = r2 + jnp.where(success, cfg.mover_r_success, 0.0)
+        r2 = r2 + jnp.where(fell & ~success, cfg.mover_r_fell, 0.0)
     else:
         r2 = -r1
     return dict(r1=r1, r2=r2, success=success, fell=fell & ~success, collided=collided,

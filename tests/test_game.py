@@ -191,6 +191,13 @@ def test_success_fall_and_vanilla():
     fallen = _geo([0.4, 0.0, 0.3], [0.7, 0.0, -0.15])
     r = game.rewards(cfg, fallen, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
     assert bool(r["fell"]) and float(r["r1"]) == pytest.approx(cfg.p_out)
+    # mover_r_fell charges the mover on a fall only, mover_r_success on a success only
+    fell_charged = game.rewards(dataclasses.replace(cfg, mover_r_fell=-10.0), fallen, 0.07, 0, NO_CONTACT,
+                                NO_CONTACT, TOP)
+    assert float(fell_charged["r2"]) == pytest.approx(float(r["r2"]) - 10.0, abs=1e-6)
+    assert float(game.rewards(dataclasses.replace(cfg, mover_r_fell=-10.0), lifted, 0.07, 1, PADS, PADS,
+                              TOP)["r2"]) == pytest.approx(float(game.rewards(cfg, lifted, 0.07, 1, PADS, PADS,
+                                                                              TOP)["r2"]), abs=1e-6)
     van = dataclasses.replace(cfg, reward="vanilla", mover_reward="zero_sum")
     geo = _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07])  # inside the box: vanilla has no R_b
     r = game.rewards(van, geo, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
