@@ -195,13 +195,11 @@ class EnvConfig:
             raise ValueError(f"env.mover_action must be 'velocity' or 'heading', got {self.mover_action!r}")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
-        if self.mover_reward == "zero_sum" and self.mover_r_success != 0.0:
-            # the zero-sum mover already gets -r_success on the robot's success step
-            raise ValueError("env.mover_r_success applies to mover_reward = 'grasparl' only; "
-                             "the zero-sum mover already gets -r_success")
-        if self.mover_reward == "zero_sum" and self.mover_r_fell != 0.0:
-            raise ValueError("env.mover_r_fell applies to mover_reward = 'grasparl' only; "
-                             "the zero-sum mover already gets -p_out")
+        # the zero-sum mover already gets -r_success on the robot's success step and -p_out on a fall
+        for key, already in (("mover_r_success", "-r_success"), ("mover_r_fell", "-p_out")):
+            if self.mover_reward == "zero_sum" and getattr(self, key) != 0.0:
+                raise ValueError(f"env.{key} applies to mover_reward = 'grasparl' only; "
+                                 f"the zero-sum mover already gets {already}")
         if not 0.0 <= self.speed_ratio_low < self.speed_ratio_high <= 1.0:
             raise ValueError("env.speed_ratio_low/high must satisfy 0 <= low < high <= 1")
         if self.substeps < 1 or self.max_steps < 1 or self.control_dt <= 0:

@@ -286,7 +286,7 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     closed = closed_for > 0
     grasping = pads & closed
     success = grasping & (opos[2] - z0 >= cfg.lift_height)
-    fell = opos[2] < plate_top - 0.01
+    fell = (opos[2] < plate_top - 0.01) & ~success  # never both: a success wins
     # pads alone touching a gripper in its closing window is a grasp under way (one pad meets the
     # object first), not a collision: penalising it taught OGAR robots never to close on the short
     # objects. A gripper closed for longer (pushing with its fingers) collides as any link does.
@@ -312,10 +312,10 @@ def rewards(cfg: EnvConfig, geo: dict, z0: jax.Array, closed_for: jax.Array, c_a
     if cfg.mover_reward == "grasparl":
         r2 = -p_dis + jnp.where(d12 < cfg.d_safe, -cfg.d_safe, 0.0)
         r2 = r2 + jnp.where(success, cfg.mover_r_success, 0.0)
-        r2 = r2 + jnp.where(fell & ~success, cfg.mover_r_fell, 0.0)
+        r2 = r2 + jnp.where(fell, cfg.mover_r_fell, 0.0)
     else:
         r2 = -r1
-    return dict(r1=r1, r2=r2, success=success, fell=fell & ~success, collided=collided,
+    return dict(r1=r1, r2=r2, success=success, fell=fell, collided=collided,
                 in_box=in_box, d12=d12)
 
 

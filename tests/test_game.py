@@ -177,12 +177,12 @@ def test_slide_speed_is_zero_for_an_object_riding_a_turning_plate():
 def test_success_fall_and_vanilla():
     cfg = EnvConfig()
     lifted = _geo([0.4, 0.0, 0.16], [0.4, 0.0, 0.07 + cfg.lift_height + 0.001])
-    r = game.rewards(cfg, lifted, 0.07, 1, PADS, PADS, TOP)
-    assert bool(r["success"]) and float(r["r1"]) == pytest.approx(cfg.r_success)
+    won = game.rewards(cfg, lifted, 0.07, 1, PADS, PADS, TOP)
+    assert bool(won["success"]) and float(won["r1"]) == pytest.approx(cfg.r_success)
     # the mover: SPEC's -P_dis + P_close on the success step too, plus mover_r_success if set
-    assert float(r["r2"]) == pytest.approx(float(r["d12"]) - cfg.d_safe, abs=1e-6)
+    assert float(won["r2"]) == pytest.approx(float(won["d12"]) - cfg.d_safe, abs=1e-6)
     charged = game.rewards(dataclasses.replace(cfg, mover_r_success=-10.0), lifted, 0.07, 1, PADS, PADS, TOP)
-    assert float(charged["r2"]) == pytest.approx(float(r["r2"]) - 10.0, abs=1e-6)
+    assert float(charged["r2"]) == pytest.approx(float(won["r2"]) - 10.0, abs=1e-6)
     assert float(charged["r1"]) == pytest.approx(cfg.r_success)
     r = game.rewards(cfg, lifted, 0.07, 0, PADS, PADS, TOP)  # gripper open: not a grasp
     assert float(game.rewards(dataclasses.replace(cfg, mover_r_success=-10.0), lifted, 0.07, 0, PADS, PADS,
@@ -195,9 +195,8 @@ def test_success_fall_and_vanilla():
     fell_charged = game.rewards(dataclasses.replace(cfg, mover_r_fell=-10.0), fallen, 0.07, 0, NO_CONTACT,
                                 NO_CONTACT, TOP)
     assert float(fell_charged["r2"]) == pytest.approx(float(r["r2"]) - 10.0, abs=1e-6)
-    assert float(game.rewards(dataclasses.replace(cfg, mover_r_fell=-10.0), lifted, 0.07, 1, PADS, PADS,
-                              TOP)["r2"]) == pytest.approx(float(game.rewards(cfg, lifted, 0.07, 1, PADS, PADS,
-                                                                              TOP)["r2"]), abs=1e-6)
+    won_fell_charged = game.rewards(dataclasses.replace(cfg, mover_r_fell=-10.0), lifted, 0.07, 1, PADS, PADS, TOP)
+    assert float(won_fell_charged["r2"]) == pytest.approx(float(won["r2"]), abs=1e-6)
     van = dataclasses.replace(cfg, reward="vanilla", mover_reward="zero_sum")
     geo = _geo([0.41, 0.0, 0.09], [0.4, 0.0, 0.07])  # inside the box: vanilla has no R_b
     r = game.rewards(van, geo, 0.07, 0, NO_CONTACT, NO_CONTACT, TOP)
