@@ -88,6 +88,14 @@ class EnvConfig:
     # against 0.99-1.00 for the scripted train patterns (docs/results/cpu_s23), so their robots
     # trained on slower plates than vanilla RL's at the same speed ratio. Scripted movers ignore it.
     mover_action: str = "velocity"
+    # What a learned mover's action moves the plate by. "none": the action is the plate's velocity
+    # (SPEC §1). "scripted": the action bends the slot's scripted train pattern, adding
+    # mover_residual × the action to the pattern's own (the sum clipped to the speed bound), so the
+    # adversary starts from vanilla RL's plates and can only learn to make them harder. Learned
+    # movers from scratch stayed easier than the scripted plates through sessions 19-47, and every
+    # share of the robot's environments given to them cost it success (docs/results/cpu_s47).
+    mover_base: str = "none"
+    mover_residual: float = 0.5
     speed_ratio_low: float = 0.0      # speed ratio sampled uniformly in (low, high]
     speed_ratio_high: float = 0.5
     test_rotation: bool = False       # Gaussian delta-yaw per step (test) instead of constant (train)
@@ -193,6 +201,10 @@ class EnvConfig:
             raise ValueError("env.target_yaw_offset must be in [-3.2, 3.2] rad")
         if self.mover_action not in ("velocity", "heading"):
             raise ValueError(f"env.mover_action must be 'velocity' or 'heading', got {self.mover_action!r}")
+        if self.mover_base not in ("none", "scripted"):
+            raise ValueError(f"env.mover_base must be 'none' or 'scripted', got {self.mover_base!r}")
+        if not 0.0 < self.mover_residual <= 2.0:
+            raise ValueError("env.mover_residual must be in (0, 2]")
         if self.mover_reward not in ("grasparl", "zero_sum"):
             raise ValueError(f"env.mover_reward must be 'grasparl' or 'zero_sum', got {self.mover_reward!r}")
         # the zero-sum mover already gets -r_success on the robot's success step and -p_out on a fall

@@ -150,12 +150,14 @@ class Env:
              scripted_slots: int = 0):
         """Controls of both agents. `scripted`: every slot's mover is its scripted pattern;
         otherwise `a_mover` is a learned mover's, except in the first `scripted_slots` slots,
-        which keep their scripted patterns (the mixed opponent of `run.scripted_share`)."""
+        which keep their scripted patterns (the mixed opponent of `run.scripted_share`). With
+        `env.mover_base = "scripted"` a learned mover's action bends its slot's scripted pattern."""
         B = a_robot.shape[0]
         mixed = not scripted and scripted_slots > 0
+        residual = not scripted and self.cfg.mover_base == "scripted"
 
         def one(g, ar, am, own):
-            if scripted or mixed:
+            if scripted or mixed or residual:
                 xy, yaw = game.plate_pose(g.qpos, self.layout)
                 mst, sa = movers.act(g.mover, xy, yaw, g.t, self.cfg, self.traj)
                 g = g.replace(mover=mst)
@@ -163,6 +165,8 @@ class Env:
                 am = sa
             else:
                 am = game.learned_mover_action(self.cfg, am)
+                if residual:
+                    am = game.residual_mover_action(self.cfg, sa, am)
                 if mixed:
                     am = jnp.where(own, sa, am)
             return game.controls(self.statics, g, ar, am)

@@ -172,6 +172,13 @@ def learned_mover_action(cfg: EnvConfig, a_mover: jax.Array) -> jax.Array:
     return jnp.concatenate([d, a_mover[..., 2:]], axis=-1)
 
 
+def residual_mover_action(cfg: EnvConfig, scripted: jax.Array, learned: jax.Array) -> jax.Array:
+    """`env.mover_base = "scripted"`: the scripted pattern's action bent by `mover_residual` × the
+    learned mover's (both from `learned_mover_action` / `movers.act`), clipped to the speed bound."""
+    a = scripted + cfg.mover_residual * learned
+    return jnp.concatenate([_clip_norm(a[..., :2], 1.0), jnp.clip(a[..., 2:], -1.0, 1.0)], axis=-1)
+
+
 def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tuple[Game, jax.Array]:
     """Turns both agents' actions into actuator controls (and the new commanded pose).
 

@@ -19,7 +19,8 @@ def test_unknown_key_is_an_error():
 @pytest.mark.parametrize("d", [{"reward": "dense"}, {"speed_ratio_low": 0.6, "speed_ratio_high": 0.5},
                                {"substeps": 0}, {"mover_area_low": [0.6, 0.0], "mover_area_high": [0.5, 0.4]},
                                {"mover_reward": "zero_sum", "mover_r_success": -10.0},
-                               {"mover_reward": "zero_sum", "mover_r_fell": -10.0}, {"mover_action": "speed"}])
+                               {"mover_reward": "zero_sum", "mover_r_fell": -10.0}, {"mover_action": "speed"},
+                               {"mover_base": "pattern"}, {"mover_residual": 0.0}])
 def test_bad_values_are_errors(d):
     with pytest.raises(ValueError):
         EnvConfig.from_dict(d)

@@ -103,6 +103,28 @@ def test_a_mixed_opponent_keeps_scripted_slots_out_of_the_movers_segment():
     assert all(np.isfinite(float(v)) for v in m.values())
 
 
+def test_a_residual_mover_bends_the_scripted_pattern_within_the_speed_bound():
+    """`env.mover_base = "scripted"`: a learned action of zero leaves each plate on its scripted
+    pattern exactly as a step without a mover; a full action bends it, and the plate's commanded
+    speed stays within the episode's bound."""
+    B = 4
+    plain = Env(EnvConfig(max_steps=6), backend="native")
+    env = Env(EnvConfig(max_steps=6, mover_base="scripted", mover_residual=1.0), backend="native")
+    s = env.reset(jax.random.key(2), cells=env.cells(B, ratio=(0.3, 0.5)))
+    a_r = jnp.zeros((B, 5))
+    scripted = plain.step(s, a_r)
+    zero = env.step(s, a_r, jnp.zeros((B, 3)))
+    full = env.step(s, a_r, jnp.ones((B, 3)))
+    np.testing.assert_allclose(np.asarray(zero.game.qpos), np.asarray(scripted.game.qpos), rtol=0, atol=1e-9)
+    _, ctrl_s = plain._pre_j(s.game, a_r, None, scripted=True)
+    _, ctrl_f = env._pre_j(s.game, a_r, jnp.ones((B, 3)), scripted=False)
+    assert np.abs(np.asarray(full.game.qpos[:, 9:12] - scripted.game.qpos[:, 9:12])).max() > 1e-4
+    # the plate's commanded velocity (the last 3 controls) over the speed bound stays within 1
+    v = np.asarray(ctrl_f)[:, -3:-1] / (np.asarray(s.game.ratio)[:, None] * env.cfg.robot_speed + 1e-9)
+    assert np.linalg.norm(v, axis=1).max() <= 1.0 + 1e-5
+    assert not np.allclose(np.asarray(ctrl_f), np.asarray(ctrl_s))
+
+
 def test_pool_slots_play_the_frozen_opponent_and_stay_out_of_the_movers_segment():
     """`pool_slots=1` after `scripted_slots=1` (run.pool_share, fictitious self-play): slot 1's
     plate follows the frozen opponent exactly as a rollout whose mover is that opponent, slot 2
