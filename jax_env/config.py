@@ -94,6 +94,8 @@ class EnvConfig:
     # adversary starts from vanilla RL's plates and can only learn to make them harder. Learned
     # movers from scratch stayed easier than the scripted plates through sessions 19-47, and every
     # share of the robot's environments given to them cost it success (docs/results/cpu_s47).
+    # "steer": the same sum sets the plate's direction only, at the pattern's own speed, so the
+    # bends cannot slow the training plates (with "scripted" a bend against the pattern does).
     mover_base: str = "none"
     mover_residual: float = 0.5
     speed_ratio_low: float = 0.0      # speed ratio sampled uniformly in (low, high]
@@ -201,8 +203,8 @@ class EnvConfig:
             raise ValueError("env.target_yaw_offset must be in [-3.2, 3.2] rad")
         if self.mover_action not in ("velocity", "heading"):
             raise ValueError(f"env.mover_action must be 'velocity' or 'heading', got {self.mover_action!r}")
-        if self.mover_base not in ("none", "scripted"):
-            raise ValueError(f"env.mover_base must be 'none' or 'scripted', got {self.mover_base!r}")
+        if self.mover_base not in ("none", "scripted", "steer"):
+            raise ValueError(f"env.mover_base must be 'none', 'scripted' or 'steer', got {self.mover_base!r}")
         if not 0.0 < self.mover_residual <= 2.0:
             raise ValueError("env.mover_residual must be in (0, 2]")
         if self.mover_reward not in ("grasparl", "zero_sum"):

@@ -151,10 +151,11 @@ class Env:
         """Controls of both agents. `scripted`: every slot's mover is its scripted pattern;
         otherwise `a_mover` is a learned mover's, except in the first `scripted_slots` slots,
         which keep their scripted patterns (the mixed opponent of `run.scripted_share`). With
-        `env.mover_base = "scripted"` a learned mover's action bends its slot's scripted pattern."""
+        `env.mover_base = "scripted"` or `"steer"` a learned mover's action bends its slot's scripted
+        pattern."""
         B = a_robot.shape[0]
         mixed = not scripted and scripted_slots > 0
-        residual = not scripted and self.cfg.mover_base == "scripted"
+        residual = not scripted and self.cfg.mover_base != "none"
 
         def one(g, ar, am, own):
             if scripted or mixed or residual:

@@ -174,9 +174,16 @@ def learned_mover_action(cfg: EnvConfig, a_mover: jax.Array) -> jax.Array:
 
 def residual_mover_action(cfg: EnvConfig, scripted: jax.Array, learned: jax.Array) -> jax.Array:
     """`env.mover_base = "scripted"`: the scripted pattern's action bent by `mover_residual` × the
-    learned mover's (both from `learned_mover_action` / `movers.act`), clipped to the speed bound."""
+    learned mover's (both from `learned_mover_action` / `movers.act`), clipped to the speed bound.
+    `"steer"`: the sum gives the plate's direction only, at the pattern's own speed."""
     a = scripted + cfg.mover_residual * learned
-    return jnp.concatenate([_clip_norm(a[..., :2], 1.0), jnp.clip(a[..., 2:], -1.0, 1.0)], axis=-1)
+    xy = _clip_norm(a[..., :2], 1.0)
+    if cfg.mover_base == "steer":
+        # the clipped sum is slower than the pattern whenever the bend opposes it, and slower
+        # training plates cost the robot above speed 0.5 (docs/results/gpu_s48)
+        n = jnp.linalg.norm(a[..., :2], axis=-1, keepdims=True)
+        xy = jnp.linalg.norm(scripted[..., :2], axis=-1, keepdims=True) * a[..., :2] / jnp.maximum(n, 1e-6)
+    return jnp.concatenate([xy, jnp.clip(a[..., 2:], -1.0, 1.0)], axis=-1)
 
 
 def controls(st: Statics, g: Game, a_robot: jax.Array, a_mover: jax.Array) -> tuple[Game, jax.Array]:

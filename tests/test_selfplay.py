@@ -125,6 +125,32 @@ def test_a_residual_mover_bends_the_scripted_pattern_within_the_speed_bound():
     assert not np.allclose(np.asarray(ctrl_f), np.asarray(ctrl_s))
 
 
+
+def test_a_steering_mover_turns_the_scripted_pattern_at_its_speed():
+    """`env.mover_base = "steer"`: the bent plate moves at its scripted pattern's speed, in
+    another direction; with "scripted" a bend against the pattern slows it (to half, at 0.5)."""
+    B = 4
+    plain = Env(EnvConfig(max_steps=6), backend="native")
+    s = plain.reset(jax.random.key(2), cells=plain.cells(B, ratio=(0.3, 0.5)))
+    a_r = jnp.zeros((B, 5))
+    bound = np.asarray(s.game.ratio)[:, None] * plain.cfg.robot_speed
+
+    def plate_v(env, a_m):
+        _, ctrl = env._pre_j(s.game, a_r, a_m, scripted=a_m is None)
+        return np.asarray(ctrl)[:, -3:-1] / bound
+
+    v_s = plate_v(plain, None)
+    against = jnp.concatenate([-jnp.asarray(v_s), jnp.zeros((B, 1))], axis=1)
+    speed = lambda v: np.linalg.norm(v, axis=1)
+    assert speed(v_s).min() > 0.9
+    for base, want in (("scripted", 0.5), ("steer", 1.0)):
+        env = Env(EnvConfig(max_steps=6, mover_base=base, mover_residual=0.5), backend="native")
+        np.testing.assert_allclose(speed(plate_v(env, against)), want * speed(v_s), rtol=1e-4)
+    steer = Env(EnvConfig(max_steps=6, mover_base="steer", mover_residual=0.5), backend="native")
+    v_t = plate_v(steer, jnp.ones((B, 3)))
+    np.testing.assert_allclose(speed(v_t), speed(v_s), rtol=1e-4)
+    assert np.abs(v_t - v_s).max() > 0.1
+
 def test_pool_slots_play_the_frozen_opponent_and_stay_out_of_the_movers_segment():
     """`pool_slots=1` after `scripted_slots=1` (run.pool_share, fictitious self-play): slot 1's
     plate follows the frozen opponent exactly as a rollout whose mover is that opponent, slot 2
