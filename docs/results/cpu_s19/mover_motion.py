@@ -50,7 +50,9 @@ with safe_open(robot_file, "np") as f:
     rmeta = f.metadata()
 env_cfg = EnvConfig.from_dict(json.loads(rmeta["env"]))
 state = json.load(open(f"{RUN}/state.json"))
-pool = {m["id"]: m for m in state["pools"][SEED]["members"]}
+# one pool per seed, or one shared by the seeds (run.population)
+POOL = SEED if len(state["pools"]) > 1 else 0
+pool = {m["id"]: m for m in state["pools"][POOL]["members"]}
 run_cfg = tomllib.load(open(f"{RUN}/config.toml", "rb"))
 robot_cfg = LearnerConfig.from_dict(run_cfg["robot"])
 mover_cfg = LearnerConfig.from_dict(run_cfg["mover"])
@@ -66,7 +68,7 @@ def measure(env: Env, robot, mover) -> dict:
     speed, bounds, still, yaw, yaw_bounds, dist, succ, ended = [], [], [], [], [], [], 0, 0
     for k in jax.random.split(jax.random.key(7), STEPS):
         g = c.env.game
-        acted, gm, ctrl = roll._act(robot, mover, c, k)
+        acted, gm, ctrl = roll._act(robot, mover, None, c, k)
         phys, qpos, qvel, c_any, c_last = env.backend.step(phys, np.asarray(ctrl), np.asarray(gm.obj_id))
         c, out = roll._post(c, acted, gm, qpos, qvel, c_any, c_last)
         v = np.asarray(qvel)[:, lay.plate_v]
@@ -94,7 +96,7 @@ obs_m = probe.obs_mover.shape[-1]
 robot, _ = load(robot_file, robot_cfg, probe.obs_robot.shape[-1], 5)  # loaded once, played against every mover
 for mid in members:
     m = pool[mid]
-    mover, _ = load(f"{RUN}/pool/{SEED}/{m['file']}", mover_cfg, obs_m, 3)
+    mover, _ = load(f"{RUN}/pool/{POOL}/{m['file']}", mover_cfg, obs_m, 3)
     rows.append((f"pool member {mid} ({m['env_steps'] / 1e6:.2f} M steps, win rate {m['win_rate']:.2f})",
                  measure(learned, robot, mover)))
     print(rows[-1], flush=True)
