@@ -125,7 +125,6 @@ def test_a_residual_mover_bends_the_scripted_pattern_within_the_speed_bound():
     assert not np.allclose(np.asarray(ctrl_f), np.asarray(ctrl_s))
 
 
-
 def test_a_steering_mover_turns_the_scripted_pattern_at_its_speed():
     """`env.mover_base = "steer"`: the bent plate moves at its scripted pattern's speed, in
     another direction; with "scripted" a bend against the pattern slows it (to half, at 0.5)."""
@@ -150,6 +149,7 @@ def test_a_steering_mover_turns_the_scripted_pattern_at_its_speed():
     v_t = plate_v(steer, jnp.ones((B, 3)))
     np.testing.assert_allclose(speed(v_t), speed(v_s), rtol=1e-4)
     assert np.abs(v_t - v_s).max() > 0.1
+
 
 def test_pool_slots_play_the_frozen_opponent_and_stay_out_of_the_movers_segment():
     """`pool_slots=1` after `scripted_slots=1` (run.pool_share, fictitious self-play): slot 1's
