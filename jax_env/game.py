@@ -177,12 +177,12 @@ def residual_mover_action(cfg: EnvConfig, scripted: jax.Array, learned: jax.Arra
     learned mover's (both from `learned_mover_action` / `movers.act`), clipped to the speed bound.
     `"steer"`: the sum gives the plate's direction only, at the pattern's own speed."""
     a = scripted + cfg.mover_residual * learned
-    xy = _clip_norm(a[..., :2], 1.0)
     if cfg.mover_base == "steer":
         # the clipped sum is slower than the pattern whenever the bend opposes it: session 48's
         # residual movers ran the plates at 0.90 of the bound (docs/results/cpu_s49)
-        n = jnp.linalg.norm(a[..., :2], axis=-1, keepdims=True)
-        xy = jnp.linalg.norm(scripted[..., :2], axis=-1, keepdims=True) * a[..., :2] / jnp.maximum(n, 1e-6)
+        xy = jnp.linalg.norm(scripted[..., :2]) * movers._safe_unit(a[..., :2])
+    else:
+        xy = _clip_norm(a[..., :2], 1.0)
     return jnp.concatenate([xy, jnp.clip(a[..., 2:], -1.0, 1.0)], axis=-1)
 
 

@@ -142,11 +142,11 @@ def test_a_steering_mover_turns_the_scripted_pattern_at_its_speed():
     against = jnp.concatenate([-jnp.asarray(v_s), jnp.zeros((B, 1))], axis=1)
     speed = lambda v: np.linalg.norm(v, axis=1)
     assert speed(v_s).min() > 0.9
+    envs = {base: Env(EnvConfig(max_steps=6, mover_base=base, mover_residual=0.5), backend="native")
+            for base in ("scripted", "steer")}
     for base, want in (("scripted", 0.5), ("steer", 1.0)):
-        env = Env(EnvConfig(max_steps=6, mover_base=base, mover_residual=0.5), backend="native")
-        np.testing.assert_allclose(speed(plate_v(env, against)), want * speed(v_s), rtol=1e-4)
-    steer = Env(EnvConfig(max_steps=6, mover_base="steer", mover_residual=0.5), backend="native")
-    v_t = plate_v(steer, jnp.ones((B, 3)))
+        np.testing.assert_allclose(speed(plate_v(envs[base], against)), want * speed(v_s), rtol=1e-4)
+    v_t = plate_v(envs["steer"], jnp.ones((B, 3)))
     np.testing.assert_allclose(speed(v_t), speed(v_s), rtol=1e-4)
     assert np.abs(v_t - v_s).max() > 0.1
 
