@@ -23,6 +23,19 @@ case "${1:-}" in
         drop+=("${d%/}")
       fi
     done
+    # a kept config whose `extends` chain reaches a dropped folder fails at once on the device
+    # (session 50 lost a call's side-by-side timing to that)
+    missing=""
+    for f in $(for k in $keep; do ls docs/results/"$k"/*.toml 2>/dev/null; done); do
+      while n=$(sed -n 's/^extends *= *"\([^"]*\)".*/\1/p' "$f" | head -n 1); [ -n "$n" ]; do
+        f=$(realpath -m --relative-to=. "$(dirname "$f")/$n")
+        for d in "${drop[@]}"; do [[ "$f" == "${d%/}/"* ]] && missing+="  $f"$'\n'; done
+      done
+    done
+    if [ -n "$missing" ]; then
+      echo "device_tree.sh: the kept configs extend files in dropped folders; keep those too:" >&2
+      printf '%s' "$missing" | sort -u >&2; exit 1
+    fi
     dirty=$(git status --porcelain --untracked-files=all -- "${drop[@]}")
     if [ -n "$dirty" ]; then
       echo "device_tree.sh: not committed, so not deleted:" >&2; echo "$dirty" >&2; exit 1
