@@ -4,6 +4,7 @@ session 15's protocol and episodes; per object and seed; then the six-seed compa
 these seeds with session 49's seeds 0-2 (H200, ../gpu_s48/eval), with the standard error of the
 mean over seeds. Run from the repository root: python3 docs/results/gpu_s49/tables.py"""
 
+import collections
 import csv
 import gzip
 import importlib.util
@@ -27,15 +28,16 @@ SIX_SEEDS = (("GraspARL, residual mover", (("docs/results/gpu_s48/eval", "gpu_gr
                                       ("docs/results/gpu_s49/eval", "gpu_vanilla_rl_7030_s345"))))
 
 
-def per_seed(parts: tuple, low: bool) -> list[float]:
-    """One success rate per training seed, at speed <= 0.5 (`low`) or above it."""
-    rates = []
+def per_seed(parts: tuple) -> dict[bool, list[float]]:
+    """One success rate per training seed, at speed <= 0.5 (key True) and above it (False)."""
+    rates = {True: [], False: []}
     for folder, method in parts:
-        rows = [r for r in csv.DictReader(gzip.open(f"{folder}/results.csv.gz", "rt"))
-                if r["method"] == method and (float(r["speed_hi"]) <= 0.5 + 1e-9) == low]
-        for s in sorted({r["seed"] for r in rows}, key=int):
-            sel = [r for r in rows if r["seed"] == s]
-            rates.append(sum(r["success"] == "true" for r in sel) / len(sel))
+        wins = collections.defaultdict(list)  # (low, seed) -> successes
+        for r in csv.DictReader(gzip.open(f"{folder}/results.csv.gz", "rt")):
+            if r["method"] == method:
+                wins[float(r["speed_hi"]) <= 0.5 + 1e-9, int(r["seed"])].append(r["success"] == "true")
+        for (low, _), v in sorted(wins.items(), key=lambda kv: kv[0][1]):
+            rates[low].append(sum(v) / len(v))
     return rates
 
 
@@ -44,9 +46,9 @@ def six_seeds() -> None:
           "SR > 0.5 (± s.e.) | per seed |")
     print("| --- | ---: | --- | ---: | --- |")
     for label, parts in SIX_SEEDS:
-        cells = []
+        cells, rates = [], per_seed(parts)
         for low in (True, False):
-            r = per_seed(parts, low)
+            r = rates[low]
             se = statistics.stdev(r) / len(r) ** 0.5
             cells += [f"{statistics.mean(r):.3f} ± {se:.3f}", " / ".join(f"{x:.3f}" for x in r)]
         print(f"| {label} | " + " | ".join(cells) + " |")
