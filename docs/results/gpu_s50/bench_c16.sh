@@ -7,9 +7,11 @@
 set -u
 source docs/results/device_setup.sh  # the carried wheels, PYTHONPATH, the JAX cache, G, $OUT/device.txt
 btrain() {  # CONFIG NAME
-  timeout 200 $G bench train --config $1 --backend mjx --seeds 3 --batch 256 --iterations 5 --json \
+  timeout 250 $G bench train --config $1 --backend mjx --seeds 3 --batch 256 --iterations 5 --json \
     > $OUT/bench_train_3x256_$2.json 2>> $OUT/bench_train.err; echo "train $2 rc=$?"
 }
-btrain docs/results/gpu_s48/grasparl_residual.toml residual_c6
+# cap 16 first: session 50's device time ran out before its half; session 51 reran both in one call
 btrain docs/results/gpu_s50/grasparl_residual_c16.toml residual_c16
+btrain docs/results/gpu_s48/grasparl_residual.toml residual_c6
 cat $OUT/bench_train_3x256_*.json
+du -sm runs/jaxcache | tee $OUT/jaxcache_mb.txt  # what carrying the compilation cache would cost
