@@ -41,11 +41,11 @@ def per_seed(parts: tuple) -> dict[bool, list[float]]:
     return rates
 
 
-def six_seeds() -> None:
-    print("| robots (6 seeds: 0-2 H200, 3-5 H100) | SR <= 0.5 (± s.e. over seeds) | per seed | "
-          "SR > 0.5 (± s.e.) | per seed |")
+def six_seeds(sources: tuple = SIX_SEEDS, robots: str = "robots (6 seeds: 0-2 H200, 3-5 H100)") -> None:
+    """The mean of the seeds' success rates ± its standard error, then each seed (../cpu_s54 reuses it)."""
+    print(f"| {robots} | SR <= 0.5 (± s.e. over seeds) | per seed | SR > 0.5 (± s.e.) | per seed |")
     print("| --- | ---: | --- | ---: | --- |")
-    for label, parts in SIX_SEEDS:
+    for label, parts in sources:
         cells, rates = [], per_seed(parts)
         for low in (True, False):
             r = rates[low]
